@@ -65,6 +65,9 @@ struct Config {
   double initial_threshold_m = 0.5;  // tau before any model deviation was seen (KISS-ICP: 2)
   double range_noise_m = 0.1;        // delta_range of Eq. (12): range noise + map sampling
   int min_correspondences = 30;      // fewer: registration failed, the prior is kept
+  // Beyond the paper: point-to-plane residuals on ground voxels, point-to-point elsewhere
+  // (fusion/registration.h explains the ground-ring bias it removes). false: pure Eq. (9).
+  bool ground_plane_residual = true;
   bool parallel = true;              // ICP on TBB threads (same result for any thread count)
 
   // Observer (sec. 2.5, Eq. 13), DLIO defaults geo/Kq, Kgb, Kp, Kv, Kab.
@@ -77,12 +80,11 @@ struct Config {
   // Keyframes (Algorithm 1) and the local map.
   double keyframe_distance_m = 5.0;     // Algorithm 1 keyframes, = d_G
   double keyframe_rotation_deg = 30.0;  // DLIO keyframe/threshD-like rotation threshold
-  // The registration target S of sec. 2.4 is "a local map using a voxel grid" as in KISS-ICP:
-  // every registered scan enters it (max points per voxel, far voxels removed). The keyframe map
-  // M of Algorithm 1 is kept beside it as the output map. With false, S is built from keyframes
-  // only (DLIO-like submap); with point-to-point ICP that locks onto the ground rings of the
-  // standstill keyframe on 128-beam data (the scan is pulled back to the start), so it is off.
-  bool map_every_scan = true;           // glio/lio: every scan enters the local map (lo always)
+  // Algorithm 1: the registration target S (sec. 2.4's voxel-grid local map) is built from the
+  // keyframes near the robot. With true every registered scan enters it instead (KISS-ICP's
+  // local map; mode lo always does this). Keyframes are the default: on the simulated standard
+  // orchard (128 beams) both give the same accuracy and the keyframe map is 30 % faster per scan.
+  bool map_every_scan = false;
 };
 
 // Cross-field rules; each entry is one message.
@@ -119,6 +121,7 @@ void VisitFields(Config& c, V& v) {
   v.Value("initial_threshold_m", &c.initial_threshold_m, 0.01, 10.0);
   v.Value("range_noise_m", &c.range_noise_m, 0.0, 5.0);
   v.Value("min_correspondences", &c.min_correspondences, 3, 100000);
+  v.Flag("ground_plane_residual", &c.ground_plane_residual);
   v.Flag("parallel", &c.parallel);
   v.Value("gamma1", &c.gamma1, 0.0, 100.0);
   v.Value("gamma2", &c.gamma2, 0.0, 100.0);

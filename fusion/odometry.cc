@@ -490,6 +490,17 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   source_world_.resize(idx_reg_.size());
   for (std::size_t k = 0; k < idx_reg_.size(); ++k) source_world_[k] = deskewed_world_[idx_reg_[k]];
   rec.points_registration = source_world_.size();
+  // Ground points of the registration set and their normals (fusion/ground.h).
+  if (config_.ground_plane_residual) {
+    const Eigen::Vector3f lidar_world =
+        (T_prior * extrinsics_.T_body_lidar).translation().cast<float>();
+    const Eigen::Vector3f body_up = T_prior.linear().col(2).cast<float>();
+    ground_.Estimate(deskewed_world_, lidar_world, body_up,
+                     static_cast<float>(config_.max_range_m));
+    source_normals_.resize(source_world_.size());
+    for (std::size_t k = 0; k < source_world_.size(); ++k)
+      source_normals_[k] = ground_.NormalAt(source_world_[k]);
+  }
   const auto t3 = Clock::now();
   rec.times.subsample_ms = Ms(t2, t3);
 
@@ -504,8 +515,11 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   rec.tau_m = threshold_.Tau();
   rec.delta_p_m = threshold_.DeltaP();
   if (!empty && map_has_data_) {
-    const IcpResult icp = AlignPointsToMap(source_world_, map_, rec.tau_m, icp_config_);
+    const IcpResult icp =
+        AlignPointsToMap(source_world_, map_, rec.tau_m, icp_config_, Eigen::Isometry3d::Identity(),
+                         config_.ground_plane_residual ? &source_normals_ : nullptr);
     rec.correspondences = icp.correspondences;
+    rec.ground_correspondences = icp.ground_correspondences;
     rec.icp_iterations = icp.iterations;
     if (icp.ok) {
       registered = true;
@@ -569,12 +583,10 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
 
   // -- Algorithm 1 lines 14-15: keyframes, and the submap S^W built from them. In glio/lio only
   // keyframe scans enter the local voxel map (with `map_every_scan` every scan does); mode lo is
-  // KISS-ICP and always adds every scan. Why keyframes: right after the standstill the map holds
-  // the ground as the rings of one sensor pose, and a moving scan's ground points match the same
-  // rings radially, which pulls each scan back toward the previous one until the ground fills in
-  // (measured on 16-beam synthetic scans with an exact IMU: 0.7 m lost over the first 3 m, then
-  // no further drift). Against keyframes d_G apart the rings no longer line up and, between
-  // keyframes, errors do not accumulate.
+  // KISS-ICP and always adds every scan. Against keyframes d_G apart, errors do not accumulate
+  // between keyframes. (With the paper's pure point-to-point residual the standstill keyframe's
+  // ground rings held the estimate at the start; the ground residuals of registration.h remove
+  // that bias.)
   if (!empty) {
     const Eigen::Isometry3d correction = T_meas * T_prior.inverse();
     const Eigen::Matrix3f Rc = correction.linear().cast<float>();

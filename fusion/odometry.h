@@ -29,6 +29,7 @@
 #include "fusion/config.h"
 #include "fusion/extrinsics.h"
 #include "fusion/gnss.h"
+#include "fusion/ground.h"
 #include "fusion/imu.h"
 #include "fusion/keyframes.h"
 #include "fusion/observer.h"
@@ -59,7 +60,7 @@ struct State {
 struct StageTimes {
   double preprocess_ms = 0.0;  // finite/range/box filter + map-resolution subsampling
   double deskew_ms = 0.0;      // IMU trajectory (Eqs. 6-7) + per-bin poses + point transforms
-  double subsample_ms = 0.0;   // registration-resolution subsampling
+  double subsample_ms = 0.0;   // registration-resolution subsampling + ground classification
   double icp_ms = 0.0;         // nearest neighbours + ICP (Eqs. 9-12)
   double map_ms = 0.0;         // observer, map update, pruning, keyframes
   double total_ms = 0.0;
@@ -85,6 +86,7 @@ struct ScanRecord {
   std::size_t points_map = 0;           // after map-resolution subsampling (deskewed, mapped)
   std::size_t points_registration = 0;  // after registration-resolution subsampling
   int correspondences = 0;
+  int ground_correspondences = 0;  // of those, point-to-plane on ground voxels (registration.h)
   int icp_iterations = 0;
   double tau_m = 0.0;
   double delta_p_m = 0.0;  // Eq. (11) term of tau
@@ -209,6 +211,7 @@ class Odometry {
 
   // Registration and maps.
   VoxelMap map_;
+  GroundClassifier ground_;
   AdaptiveThreshold threshold_;
   KeyframeMap keyframes_;
   Eigen::Vector3d last_prune_position_ = Eigen::Vector3d::Zero();
@@ -220,6 +223,7 @@ class Odometry {
   std::vector<std::uint32_t> idx_reg_;
   std::vector<Eigen::Vector3f> deskewed_world_;
   std::vector<Eigen::Vector3f> source_world_;
+  std::vector<Eigen::Vector3f> source_normals_;  // ground normals (zero: point-to-point)
   std::vector<Eigen::Matrix<float, 3, 4>> bin_poses_;
   VoxelSet voxel_set_;
   VoxelSet voxel_set_reg_;

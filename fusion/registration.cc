@@ -21,6 +21,7 @@ struct NormalEquations {
   Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
   int n = 0;
+  int ground = 0;
 };
 
 // Source points per block. Blocks are summed in index order, so the result does not depend on
@@ -28,6 +29,7 @@ struct NormalEquations {
 constexpr std::size_t kBlockPoints = 1024;
 
 void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
+                     const std::vector<Eigen::Vector3f>* normals,
                      std::size_t begin,
                      std::size_t end,
                      const VoxelMap& map,
@@ -46,6 +48,21 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
     if (!map.Nearest(p, tau, &q, &d2)) continue;
     ++ne.n;
     const Eigen::Vector3d pd = p.cast<double>();
+    if (normals != nullptr && !(*normals)[i].isZero()) {
+      // Ground: point-to-plane r = n^T (p - q) with the source normal carried by the current
+      // rotation, J = n^T [I, -[p]x] = [n^T, (p x n)^T] (registration.h).
+      const Eigen::Vector3d nrm = (R * (*normals)[i]).cast<double>();
+      const double r = nrm.dot((p - q).cast<double>());
+      const double denom = kernel + r * r;
+      const double w = kernel_sq / (denom * denom);
+      Eigen::Matrix<double, 6, 1> J;
+      J.head<3>() = nrm;
+      J.tail<3>() = pd.cross(nrm);
+      ne.JtJ.noalias() += w * J * J.transpose();
+      ne.Jtr.noalias() += (w * r) * J;
+      ++ne.ground;
+      continue;
+    }
     const Eigen::Vector3d r = (p - q).cast<double>();
     const double denom = kernel + r.squaredNorm();
     const double w = kernel_sq / (denom * denom);
@@ -73,7 +90,8 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
                            const VoxelMap& map,
                            double tau_m,
                            const IcpConfig& config,
-                           const Eigen::Isometry3d& initial) {
+                           const Eigen::Isometry3d& initial,
+                           const std::vector<Eigen::Vector3f>* source_normals) {
   IcpResult result;
   result.T_correction = initial;
   const float tau = static_cast<float>(tau_m);
@@ -87,7 +105,8 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
     auto run = [&](std::size_t b) {
       const std::size_t begin = b * kBlockPoints;
       const std::size_t end = std::min(source_world.size(), begin + kBlockPoints);
-      AccumulateBlock(source_world, begin, end, map, R, t, tau, kernel, &blocks[b]);
+      AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel,
+                      &blocks[b]);
     };
     if (config.parallel && num_blocks > 1) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
@@ -102,15 +121,20 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
       total.JtJ += ne.JtJ;
       total.Jtr += ne.Jtr;
       total.n += ne.n;
+      total.ground += ne.ground;
     }
     const int n = total.n;
     result.correspondences = n;
+    result.ground_correspondences = total.ground;
     result.iterations = it + 1;
     if (n < config.min_correspondences) {
       result.ok = false;
       return result;
     }
-    // Eq. (10): Gauss-Newton step.
+    // Eq. (10): Gauss-Newton step. A relative damping keeps directions the scene does not
+    // constrain (e.g. along a bare field where only ground planes match) at the prior.
+    const double damping = 1e-6 * total.JtJ.trace() / 6.0 + 1e-12;
+    total.JtJ.diagonal().array() += damping;
     const Eigen::Matrix<double, 6, 1> dx = total.JtJ.ldlt().solve(-total.Jtr);
     if (!dx.allFinite()) {
       result.ok = false;

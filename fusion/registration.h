@@ -1,5 +1,18 @@
 // Scan-to-map registration of the GLIO core (sec. 2.4, Eqs. 9-12): point-to-point ICP against
 // the voxel-hash local map with a robust kernel and the adaptive correspondence threshold tau.
+//
+// Ground residuals (beyond the paper). Point-to-point ICP is biased on ground seen as LiDAR
+// rings: the map's ground is sampled densely along each ring and metres apart across rings, so a
+// moving scan's ground points find their nearest neighbours on the same rings, displaced
+// radially, and are pulled back toward the pose the rings were taken from (PRBonn/kiss-icp issue
+// 17). After the 3 s calibration standstill this held a 16-beam lo estimate at the start on flat
+// ground, and a keyframe submap held glio/lio at the standstill keyframe on 128-beam orchard
+// scans. With `source_normals`, a source point that has a normal (a ground point, classified by
+// fusion/ground.h) uses the point-to-plane residual n^T (p - q), which constrains height, roll and
+// pitch but not the position along the ground; all other points (trunks, canopy) keep the paper's
+// point-to-point residual. This is the planar/non-planar split of GenZ-ICP (Lee et al., RA-L
+// 2025) restricted to the ground. `fusion.ground_plane_residual: false` gives the paper's pure
+// point-to-point registration.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -20,7 +33,8 @@ struct IcpConfig {
 struct IcpResult {
   Eigen::Isometry3d T_correction = Eigen::Isometry3d::Identity();  // Delta T of Eq. (10), in W
   int iterations = 0;
-  int correspondences = 0;  // of the last iteration
+  int correspondences = 0;         // of the last iteration
+  int ground_correspondences = 0;  // of those, point-to-plane ground residuals
   bool converged = false;
   bool ok = false;  // enough correspondences
 };
@@ -29,11 +43,13 @@ struct IcpResult {
 // Gauss-Newton with a Geman-McClure kernel of scale tau / 3 (KISS-ICP) on the left-perturbed
 // SE(3) increment. `source_world` is the deskewed scan already in W (the prior); the result
 // starts from `initial` (identity: trust the prior).
+// `source_normals` (optional, one per source point, zero for none): the ground residuals above.
 IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
                            const VoxelMap& map,
                            double tau_m,
                            const IcpConfig& config,
-                           const Eigen::Isometry3d& initial = Eigen::Isometry3d::Identity());
+                           const Eigen::Isometry3d& initial = Eigen::Isometry3d::Identity(),
+                           const std::vector<Eigen::Vector3f>* source_normals = nullptr);
 
 // Eq. (11): delta_p = 2 r_max sin(Theta(R) / 2) + ||t||, the largest point displacement within
 // r_max that a rigid motion (R, t) causes.

@@ -34,7 +34,7 @@ TEST(Config, DefaultsValidate) {
   RangeChecker v;
   VisitFields(c, v);
   EXPECT_TRUE(v.bad.empty()) << v.bad.front();
-  EXPECT_EQ(v.count, 37);
+  EXPECT_EQ(v.count, 38);
 }
 
 TEST(Config, RangesMustBeOrdered) {

@@ -30,16 +30,6 @@ double Ate(const Odometry& odo, const testing::Trajectory& traj) {
   return std::sqrt(sum / std::max<std::size_t>(1, odo.ScanPoses().size()));
 }
 
-// These synthetic sequences have perfectly flat ground and an exact IMU. On them the KISS-ICP
-// every-scan local map (the default) is pulled back by the ground rings while the robot
-// accelerates (~0.6 m, the point-to-point ICP weakness of PRBonn/kiss-icp issue 17), while on the
-// simulated orchard the keyframe-only submap is the one that locks onto the standstill rings.
-// The pipeline tests below pin the keyframe submap (Algorithm 1's S from M).
-Config KeyframeSubmapConfig() {
-  Config c;
-  c.map_every_scan = false;
-  return c;
-}
 
 auto ExactGnss(const Sequence& s) {
   return [&s](double t) {
@@ -49,7 +39,7 @@ auto ExactGnss(const Sequence& s) {
 
 TEST(Odometry, GlioDrivesThroughOrchardWithinFewCentimetres) {
   Sequence s;
-  Odometry odo(KeyframeSubmapConfig(), s.ex);
+  Odometry odo(Config{}, s.ex);
   testing::RunSequence(&odo, s.scene, s.traj, s.ex, s.lidar, 23.0, 200.0, 10.0, ExactGnss(s));
   ASSERT_GT(odo.ScanPoses().size(), 150u);
   EXPECT_LT(Ate(odo, s.traj), 0.03);
@@ -70,7 +60,7 @@ TEST(Odometry, GlioDrivesThroughOrchardWithinFewCentimetres) {
 
 TEST(Odometry, LioIgnoresGnssAndIsDeterministic) {
   Sequence s;
-  Config c = KeyframeSubmapConfig();
+  Config c = Config{};
   c.mode = Mode::kLio;
   Odometry with(c, s.ex), without(c, s.ex);
   testing::RunSequence(&with, s.scene, s.traj, s.ex, s.lidar, 10.0, 200.0, 10.0, ExactGnss(s));
@@ -140,14 +130,12 @@ TEST(Odometry, LoMatchesConstantVelocityMotion) {
   EXPECT_LT(odo.state().v_world_body_mps.norm(), 1.5);
 }
 
-// Disabled: known limitation of point-to-point ICP with a constant-velocity prior (KISS-ICP shows
-// it too after long pauses, PRBonn/kiss-icp issue 17). After the standstill the local map holds
-// the flat ground as the concentric rings of one sensor pose; each ground point of a moving sweep
-// finds its nearest neighbour on the same ring, radially, which pulls the sweep back toward the
-// standstill pose. Ground points are ~60 % of the sweep, so that pull wins over the trees and the
-// lo estimate stays near the start. The same sequence without the ground (test above) tracks;
-// glio/lio are not affected because the IMU prior moves the sweep and the map fills the ground.
-TEST(Odometry, DISABLED_LoMatchesConstantVelocityMotionOnFlatGround) {
+// The same sequence over flat ground. After the standstill the local map holds the ground as the
+// concentric rings of one sensor pose; with the paper's pure point-to-point residual each moving
+// ground point matches the same ring radially and the sweep is pulled back toward the standstill
+// (the estimate stayed at the start, 4.5 m behind after 4 s; PRBonn/kiss-icp issue 17). The ground
+// residuals (fusion/registration.h) leave the along-ground position to the trees.
+TEST(Odometry, LoMatchesConstantVelocityMotionOnFlatGround) {
   Odometry odo(LoConfig(), Extrinsics{});
   RunLo(true, &odo);
   ASSERT_EQ(odo.ScanPoses().size(), 40u);
@@ -156,7 +144,7 @@ TEST(Odometry, DISABLED_LoMatchesConstantVelocityMotionOnFlatGround) {
 
 TEST(Odometry, FaultsAreCountedAndStateStaysBounded) {
   Sequence s;
-  Odometry odo(KeyframeSubmapConfig(), s.ex);
+  Odometry odo(Config{}, s.ex);
   const double imu_dt = 0.005;
   double next_scan = 3.05, next_gnss = 0.05;
   int scan_index = 0;
