@@ -24,6 +24,8 @@ class KeyframeMap {
   std::vector<Keyframe>& keyframes() { return keyframes_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
   std::size_t NumPoints() const;
+  // Bytes held by the keyframes' point arrays.
+  std::size_t MemoryBytes() const;
 
  private:
   std::vector<Keyframe> keyframes_;

@@ -29,6 +29,15 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// End of a sweep: its start plus the largest point time offset (the start if the offsets do not
+// match the points). One pass in float, which vectorises.
+double ScanEnd(const PointCloud& c) {
+  if (c.time_offset_s.size() != c.size()) return c.t_start_s;
+  float max_dt = 0.0f;
+  for (float dt : c.time_offset_s) max_dt = std::max(max_dt, dt);
+  return c.t_start_s + static_cast<double>(max_dt);
+}
+
 }  // namespace
 
 Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
@@ -256,8 +265,7 @@ void Odometry::AddGnss(const GnssFix& f) {
 // LiDAR callback (Algorithm 1, lines 1-17).
 
 void Odometry::AddScan(const PointCloud& c) {
-  double t_end = c.t_start_s;
-  for (float dt : c.time_offset_s) t_end = std::max(t_end, c.t_start_s + static_cast<double>(dt));
+  const double t_end = ScanEnd(c);
   if (!UsesImu()) {
     ProcessScan(c);
     return;
@@ -365,12 +373,8 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   ScanRecord rec;
   rec.t_start_s = cloud.t_start_s;
   rec.points_in = cloud.size();
-  const bool times_ok = cloud.time_offset_s.size() == cloud.size();
-  double t_end = cloud.t_start_s;
-  if (times_ok) {
-    for (float dt : cloud.time_offset_s)
-      t_end = std::max(t_end, cloud.t_start_s + static_cast<double>(dt));
-  } else if (!cloud.empty()) {
+  const double t_end = ScanEnd(cloud);
+  if (cloud.time_offset_s.size() != cloud.size() && !cloud.empty()) {
     rec.faults |= kFaultMalformedScan;
     ++faults_.malformed_scans;
   }
@@ -404,12 +408,12 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   long nan_points = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_lidar[i];
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
-      ++nan_points;
+    const float r2 = p.squaredNorm();
+    if (!(r2 >= min_sq && r2 <= max_sq)) {
+      // A NaN or infinite coordinate makes r2 NaN or infinite.
+      if (!std::isfinite(r2)) ++nan_points;
       continue;
     }
-    const float r2 = p.squaredNorm();
-    if (r2 < min_sq || r2 > max_sq) continue;
     if (std::abs(p.x()) < half_box && std::abs(p.y()) < half_box && std::abs(p.z()) < half_box)
       continue;
     idx_filtered_.push_back(static_cast<std::uint32_t>(i));
@@ -424,7 +428,7 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   // deskewing (in L): the sweep's distortion (< 0.1 m) barely changes which point a voxel keeps,
   // and only the kept points are then deskewed.
   VoxelSubsample(cloud.points_lidar, idx_filtered_, 0.5 * config_.voxel_size_m, &voxel_set_,
-                 &idx_map_);
+                 &idx_map_, &cloud.ring);
   rec.points_map = idx_map_.size();
   const auto t1 = Clock::now();
   rec.times.preprocess_ms = Ms(t0, t1);
@@ -657,6 +661,9 @@ void Odometry::ProcessScan(const PointCloud& cloud) {
   const auto t5 = Clock::now();
   rec.times.map_ms = Ms(t4, t5);
   rec.times.total_ms = Ms(t0, t5);
+  rec.local_map_bytes = map_.MemoryBytes();
+  rec.keyframe_map_bytes = keyframes_.MemoryBytes();
+  rec.keyframes = keyframes_.keyframes().size();
   last_record_ = rec;
   records_.push_back(rec);
 }

@@ -98,6 +98,11 @@ struct ScanRecord {
   bool rho_fallback = false;  // sec. 2.5: GNSS translation replaced the registration's
   bool keyframe_added = false;
   std::uint32_t faults = 0;  // FaultBits
+  // Memory after the scan: the local map S (bounded: far voxels are removed) and the keyframe
+  // map M (grows with the distance driven; it is the output map).
+  std::size_t local_map_bytes = 0;
+  std::size_t keyframe_map_bytes = 0;
+  std::size_t keyframes = 0;
 };
 
 struct FaultCounters {

@@ -48,19 +48,25 @@ void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
                     const std::vector<std::uint32_t>& indices_in,
                     double voxel_size_m,
                     VoxelSet* set,
-                    std::vector<std::uint32_t>* indices_out) {
+                    std::vector<std::uint32_t>* indices_out,
+                    const std::vector<std::uint16_t>* rings) {
   // Expect about as many voxels as the last call kept (steady state: no growth, no allocation).
   set->Reset(std::max<std::size_t>(indices_out->size(), 1024));
   indices_out->clear();
   const float inv = static_cast<float>(1.0 / voxel_size_m);
-  std::uint64_t last_key = ~0ull;
+  // Last voxel per ring (rings beyond the table share entries: still exact, only fewer skips).
+  constexpr std::size_t kRingSlots = 256;
+  std::uint64_t last_key[kRingSlots];
+  std::fill(last_key, last_key + kRingSlots, ~0ull);
+  const bool by_ring = rings != nullptr && rings->size() == points.size();
   for (std::uint32_t i : indices_in) {
     const Eigen::Vector3f& p = points[i];
     const std::uint64_t key =
         PackVoxel(FastFloor(p.x() * inv), FastFloor(p.y() * inv), FastFloor(p.z() * inv));
-    // Consecutive points of a ring or column mostly share a voxel: skip the probe.
-    if (key == last_key) continue;
-    last_key = key;
+    // Consecutive points of a ring (or of the input) mostly share a voxel: skip the probe.
+    std::uint64_t& last = last_key[by_ring ? (*rings)[i] % kRingSlots : 0];
+    if (key == last) continue;
+    last = key;
     if (set->Insert(key)) indices_out->push_back(i);
   }
 }

@@ -52,11 +52,15 @@ class VoxelSet {
 
 // KISS-ICP voxel subsampling: the first point of each voxel of size `voxel_size_m` is kept.
 // `indices_in` selects the candidate points; kept indices go to `indices_out` (in order).
+// With `rings` (one channel per point, e.g. PointCloud::ring) the last voxel of each ring is
+// remembered: a ring's consecutive points mostly share a voxel, and a point in the voxel its ring
+// just had is dropped without probing the set (the result is the same as without).
 void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
                     const std::vector<std::uint32_t>& indices_in,
                     double voxel_size_m,
                     VoxelSet* set,
-                    std::vector<std::uint32_t>* indices_out);
+                    std::vector<std::uint32_t>* indices_out,
+                    const std::vector<std::uint16_t>* rings = nullptr);
 
 // The local map S^W of sec. 2.4.
 class VoxelMap {

@@ -3,6 +3,7 @@
 // can see the future. Truth and GNSS-truth messages go to the recorder only.
 #include "harness/loop.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -38,6 +39,20 @@ std::vector<double> ScanTimesMs(const std::vector<fusion::ScanRecord>& records) 
   out.reserve(records.size());
   for (const fusion::ScanRecord& r : records) out.push_back(r.times.total_ms);
   return out;
+}
+
+reports::MemoryBlock MemoryFromRecords(const std::vector<fusion::ScanRecord>& records) {
+  constexpr double kMb = 1024.0 * 1024.0;
+  reports::MemoryBlock m;
+  for (const fusion::ScanRecord& r : records) {
+    m.local_map_mb_max = std::max(m.local_map_mb_max, static_cast<double>(r.local_map_bytes) / kMb);
+  }
+  if (!records.empty()) {
+    m.local_map_mb_final = static_cast<double>(records.back().local_map_bytes) / kMb;
+    m.keyframe_map_mb = static_cast<double>(records.back().keyframe_map_bytes) / kMb;
+    m.keyframes = static_cast<int>(records.back().keyframes);
+  }
+  return m;
 }
 
 fusion::Mode ParseMode(const std::string& name) {

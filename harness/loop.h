@@ -13,6 +13,7 @@
 #include "harness/metrics_outages.h"
 #include "harness/scenario.h"
 #include "reports/csv_io.h"
+#include "reports/report_json.h"
 #include "reports/tum_io.h"
 #include "sim/simulator.h"
 #include "worlds/world.h"
@@ -25,6 +26,8 @@ fusion::Mode ParseMode(const std::string& name);
 // The fusion time of each processed scan, from the core's own stage timer (a scan that waited
 // for IMU data is timed in the call that processed it).
 std::vector<double> ScanTimesMs(const std::vector<fusion::ScanRecord>& records);
+// Local-map peak and final size and the keyframe map at the end, from the core's records.
+reports::MemoryBlock MemoryFromRecords(const std::vector<fusion::ScanRecord>& records);
 
 // One fusion mode's result.
 struct ModeRun {

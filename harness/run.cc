@@ -177,6 +177,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
     MetricsOptions metric_options;
     RunMetrics m = ComputeRunMetrics(inputs, metric_options);
     m.report.faults = FaultsJson(run.faults, run.records);
+    m.report.memory = MemoryFromRecords(run.records);
     m.report.gnss.accepted = run.gnss_counts.accepted;
     m.report.gnss.rejected = run.gnss_counts.received - run.gnss_counts.accepted;
     all_errors.insert(all_errors.end(), m.errors.begin(), m.errors.end());

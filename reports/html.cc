@@ -78,7 +78,8 @@ std::string RenderRunHtml(const RunPage& page) {
        "<th>ATE rot rmse [&deg;]</th><th>RPE rmse</th><th>RPE rot rmse [&deg;]</th>"
        "<th>KITTI t [%]</th><th>KITTI r [&deg;/100 m]</th><th>drift [%/100 m]</th>"
        "<th>row switches</th><th>row correct</th><th>lateral rmse [m]</th><th>outages</th>"
-       "<th>worst recovery [s]</th><th>scan median / p95 [ms]</th><th>real-time factor</th></tr>\n";
+       "<th>worst recovery [s]</th><th>scan median / p95 [ms]</th><th>real-time factor</th>"
+       "<th>local map max [MB]</th><th>keyframes (MB)</th></tr>\n";
   for (const auto& [mode, m] : r.runs) {
     std::string worst = m.gnss_outages.empty() ? "&ndash;" : "0.00";
     double worst_s = 0.0;
@@ -94,7 +95,7 @@ std::string RenderRunHtml(const RunPage& page) {
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (per {} "
         "{})</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td><td>{} ({} at headlands)</td><td>{:.1f} %</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{} / {}</td><td>{}</td></tr>\n",
+        "<td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{} ({})</td></tr>\n",
         HtmlEscape(mode), Num(m.ate.trans_m.rmse, 3), Num(m.ate.trans_m.max, 3),
         Num(m.ate.rot_deg.rmse, 3), Num(m.rpe.trans_m.rmse, 3), Num(m.rpe.delta, 1),
         HtmlEscape(m.rpe.unit), Num(m.rpe.rot_deg.rmse, 3), Opt(m.kitti.t_err_pct, 3, "&ndash;"),
@@ -102,7 +103,8 @@ std::string RenderRunHtml(const RunPage& page) {
         m.row_switches.count, m.row_switches.headland_count,
         100.0 * m.row_switches.row_correct_fraction, Num(m.row_switches.lateral_err_m.rmse, 3),
         m.gnss_outages.size(), worst, Num(m.timing.scan_ms_median, 1), Num(m.timing.scan_ms_p95, 1),
-        Num(m.timing.realtime_factor, 2));
+        Num(m.timing.realtime_factor, 2), Num(m.memory.local_map_mb_max, 1), m.memory.keyframes,
+        Num(m.memory.keyframe_map_mb, 1));
   }
   h += "</table>\n";
 

@@ -151,6 +151,16 @@ ModeReport ModeFromJson(const Json& j, const std::string& where, const std::stri
   m.timing.sim_s = GetNum(t, "sim_s", where, tp);
   m.timing.realtime_factor = GetNum(t, "realtime_factor", where, tp);
 
+  if (j.contains("memory")) {  // reports before the memory block have none
+    const Json& mem = At(j, "memory", where, p);
+    const std::string mp = p + "memory.";
+    const Json& local = At(mem, "local_map_mb", where, mp);
+    m.memory.local_map_mb_max = GetNum(local, "max", where, mp + "local_map_mb.");
+    m.memory.local_map_mb_final = GetNum(local, "final", where, mp + "local_map_mb.");
+    m.memory.keyframe_map_mb = GetNum(mem, "keyframe_map_mb", where, mp);
+    m.memory.keyframes = GetInt(mem, "keyframes", where, mp);
+  }
+
   const Json& faults = At(j, "faults", where, p);
   m.faults = faults;
   if (j.contains("matched_poses")) m.matched_poses = GetInt(j, "matched_poses", where, p);
@@ -258,6 +268,12 @@ Json ToJson(const ModeReport& m) {
   t["sim_s"] = Num(m.timing.sim_s);
   t["realtime_factor"] = Num(m.timing.realtime_factor);
   j["timing"] = t;
+  Json mem;
+  mem["local_map_mb"]["max"] = Num(m.memory.local_map_mb_max);
+  mem["local_map_mb"]["final"] = Num(m.memory.local_map_mb_final);
+  mem["keyframe_map_mb"] = Num(m.memory.keyframe_map_mb);
+  mem["keyframes"] = m.memory.keyframes;
+  j["memory"] = mem;
   j["faults"] = m.faults;
   j["matched_poses"] = m.matched_poses;
   return j;

@@ -98,6 +98,15 @@ struct TimingBlock {
   double realtime_factor = 0.0;
 };
 
+// JSON: {"local_map_mb": {"max", "final"}, "keyframe_map_mb", "keyframes"}: the core's local map
+// S (bounded) and keyframe map M (grows with the distance driven).
+struct MemoryBlock {
+  double local_map_mb_max = 0.0;
+  double local_map_mb_final = 0.0;
+  double keyframe_map_mb = 0.0;
+  int keyframes = 0;
+};
+
 // Everything measured for one fusion mode of a run.
 struct ModeReport {
   AteBlock ate;
@@ -108,6 +117,7 @@ struct ModeReport {
   std::vector<OutageScore> gnss_outages;
   GnssCounts gnss;
   TimingBlock timing;
+  MemoryBlock memory;
   nlohmann::ordered_json faults = nlohmann::ordered_json::object();
   int matched_poses = 0;  // associated truth/estimate pairs the metrics used
 };

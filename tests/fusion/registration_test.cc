@@ -56,6 +56,39 @@ TEST(VoxelMap, CapsPointsPerVoxelAndRemovesFarVoxels) {
   EXPECT_FALSE(map.Nearest(Eigen::Vector3f(50.5f, 0.5f, 0.5f), 0.3f, &nn, &d2));
 }
 
+// The local map's memory is bounded by the area within the removal radius, not by the distance
+// driven: 2 km of scans (a 60 m disc of ground and posts around each pose, pruned every 2 m as
+// the core does) end with the same footprint as the first 200 m.
+TEST(VoxelMap, MemoryStaysBoundedOverALongDrive) {
+  VoxelMap map(0.5, 20);
+  worlds::Rng rng(3);
+  std::size_t bytes_at_200m = 0, voxels_at_200m = 0, max_bytes_after = 0;
+  std::vector<Eigen::Vector3f> scan;
+  for (int step = 0; step <= 1000; ++step) {
+    const float x = 2.0f * static_cast<float>(step);
+    scan.clear();
+    for (int i = 0; i < 4000; ++i) {
+      const float r = static_cast<float>(rng.Uniform(1.0, 60.0));
+      const float a = static_cast<float>(rng.Uniform(0.0, 2.0 * testing::kPi));
+      scan.emplace_back(x + r * std::cos(a), r * std::sin(a), 0.0f);
+    }
+    for (int post = -30; post <= 30; post += 3) {
+      for (float z = 0.0f; z < 2.0f; z += 0.1f) scan.emplace_back(x + post, 1.75f, z);
+    }
+    map.AddPoints(scan);
+    map.RemoveFar(Eigen::Vector3f(x, 0.0f, 0.0f), 60.0f);
+    if (step == 100) {
+      bytes_at_200m = map.MemoryBytes();
+      voxels_at_200m = map.NumVoxels();
+    } else if (step > 100) {
+      max_bytes_after = std::max(max_bytes_after, map.MemoryBytes());
+    }
+  }
+  ASSERT_GT(voxels_at_200m, 10000u);
+  EXPECT_LT(map.NumVoxels(), voxels_at_200m * 12 / 10);
+  EXPECT_LE(max_bytes_after, bytes_at_200m * 2);  // vectors may double their capacity once
+}
+
 TEST(Registration, IcpRecoversKnownTransform) {
   const testing::Scene scene = testing::MakeOrchard(4, 3.5, 1.5, -20, 20, false, 9);
   // Target: a dense sampling of the scene (ground grid and trunk surfaces) within 25 m.
