@@ -12,6 +12,8 @@
 //  - the rho check (sec. 2.5) only compares against fixes precise enough (sigma <= rho / 3) that
 //    their noise alone cannot trip it.
 //  - T_W_G's yaw is estimated from the GNSS and odometry tracks (fusion/gnss.h).
+//  - ground points register point-to-plane, everything else point-to-point as in Eq. (9)
+//    (fusion/registration.h: the ground-ring bias of point-to-point ICP).
 #include "fusion/odometry.h"
 
 #include <algorithm>

@@ -132,6 +132,10 @@ std::uint64_t SplitMix64(std::uint64_t* state) {
   return z ^ (z >> 31);
 }
 
+// Salt of the per-column stream of the beam-divergence draws (the range noise and dropout use
+// the unsalted stream).
+constexpr std::uint64_t kDivergenceSalt = 0x6A09E667F3BCC908ull;
+
 class ColumnNoise {
  public:
   ColumnNoise(std::uint64_t sweep_seed, int column) {
@@ -291,35 +295,50 @@ fusion::PointCloud SimulateSweep(const LidarModel& model,
   const double divergence = cfg.beam_divergence_rad;
   const RTCScene handle = scene.handle();
 
+  // Packets of 16 rays: one beam over 16 consecutive columns, whose directions are a fraction of
+  // a degree apart in azimuth (coherent for every beam layout; a column's beams can span 30 deg
+  // of elevation). The hits of a block of columns are kept, then each column's noise is drawn in
+  // beam order from its own counter-derived streams (the same result with any thread count).
+  constexpr int kBlockColumns = 16;
+  const int num_blocks = (num_columns + kBlockColumns - 1) / kBlockColumns;
   tbb::parallel_for(
-      tbb::blocked_range<int>(0, num_columns, 8), [&](const tbb::blocked_range<int>& range) {
+      tbb::blocked_range<int>(0, num_blocks, 1), [&](const tbb::blocked_range<int>& range) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
-        // Consecutive beams of a column are neighbours in elevation: coherent packets.
         context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         alignas(64) RTCRayHit16 rh;
         alignas(64) int valid[16];
-        Eigen::Vector3f dir_lidar[16];
-        for (int c = range.begin(); c != range.end(); ++c) {
-          ColumnNoise noise(sweep_seed, c);
-          const std::size_t cs = static_cast<std::size_t>(c);
-          const Eigen::Matrix3f& R = R_world_lidar[cs];
-          const Eigen::Vector3f& p0 = p_world_lidar[cs];
-          const Eigen::Vector3f dp = p_world_lidar[cs + 1] - p0;
-          std::size_t out = cs * static_cast<std::size_t>(num_beams);
-          for (int b0 = 0; b0 < num_beams; b0 += 16) {
-            const int n = std::min(16, num_beams - b0);
+        const std::size_t block_rays = static_cast<std::size_t>(kBlockColumns * num_beams);
+        std::vector<Eigen::Vector3f> dir_lidar(block_rays);  // [column in block][beam]
+        std::vector<float> hit_t(block_rays);
+        std::vector<float> cos_incidence(block_rays);
+        std::vector<unsigned> hit_geom(block_rays);
+        for (int blk = range.begin(); blk != range.end(); ++blk) {
+          const int c0 = blk * kBlockColumns;
+          const int nc = std::min(kBlockColumns, num_columns - c0);
+          // Directions first (the divergence stream of each column, in beam order).
+          for (int i = 0; i < nc; ++i) {
+            const int c = c0 + i;
+            ColumnNoise spread(sweep_seed ^ kDivergenceSalt, c);
+            for (int b = 0; b < num_beams; ++b) {
+              Eigen::Vector3f d = model.DirectionLidar(c, b);
+              if (divergence > 0.0) d = Diverge(d, divergence, &spread);
+              dir_lidar[static_cast<std::size_t>(i * num_beams + b)] = d;
+            }
+          }
+          for (int b = 0; b < num_beams; ++b) {
+            const float frac = beam_offset_frac[static_cast<std::size_t>(b)];
             for (int i = 0; i < 16; ++i) {
-              valid[i] = i < n ? -1 : 0;
+              valid[i] = i < nc ? -1 : 0;
               rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             }
-            for (int i = 0; i < n; ++i) {
-              const int b = b0 + i;
-              dir_lidar[i] = model.DirectionLidar(c, b);
-              if (divergence > 0.0) dir_lidar[i] = Diverge(dir_lidar[i], divergence, &noise);
-              const Eigen::Vector3f d = R * dir_lidar[i];
+            for (int i = 0; i < nc; ++i) {
+              const std::size_t cs = static_cast<std::size_t>(c0 + i);
+              const Eigen::Vector3f d =
+                  R_world_lidar[cs] * dir_lidar[static_cast<std::size_t>(i * num_beams + b)];
               // The origin moves on within the column (firing offsets of the beams).
-              const Eigen::Vector3f o = p0 + beam_offset_frac[static_cast<std::size_t>(b)] * dp;
+              const Eigen::Vector3f o =
+                  p_world_lidar[cs] + frac * (p_world_lidar[cs + 1] - p_world_lidar[cs]);
               rh.ray.org_x[i] = o.x();
               rh.ray.org_y[i] = o.y();
               rh.ray.org_z[i] = o.z();
@@ -335,24 +354,37 @@ fusion::PointCloud SimulateSweep(const LidarModel& model,
               rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
             }
             rtcIntersect16(valid, handle, &context, &rh);
-            for (int i = 0; i < n; ++i) {
-              if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
-              if (dropout > 0.0 && noise.Uniform() < dropout) continue;
-              const float range_m = rh.ray.tfar[i] + (sigma > 0.0f ? sigma * noise.Normal() : 0.0f);
-              if (range_m < min_range || range_m > max_range) continue;
+            for (int i = 0; i < nc; ++i) {
+              const std::size_t k = static_cast<std::size_t>(i * num_beams + b);
+              hit_geom[k] = rh.hit.geomID[i];
+              if (hit_geom[k] == RTC_INVALID_GEOMETRY_ID) continue;
+              hit_t[k] = rh.ray.tfar[i];
               // Lambertian intensity: reflectivity times the cosine of the incidence angle.
               const Eigen::Vector3f ng(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
               const float ng_norm = ng.norm();
               const Eigen::Vector3f d(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
-              const float cos_incidence = ng_norm > 0.0f ? std::abs(ng.dot(d)) / ng_norm : 1.0f;
-              slot_points[out] = range_m * dir_lidar[i];
-              slot_intensity[out] =
-                  kIntensityScale * Reflectivity(rh.hit.geomID[i]) * cos_incidence;
-              slot_ring[out] = static_cast<std::uint16_t>(b0 + i);
-              ++out;
+              cos_incidence[k] = ng_norm > 0.0f ? std::abs(ng.dot(d)) / ng_norm : 1.0f;
             }
           }
-          column_hits[cs] = static_cast<int>(out - cs * static_cast<std::size_t>(num_beams));
+          // Dropout, range noise and packing, column by column in beam order.
+          for (int i = 0; i < nc; ++i) {
+            const int c = c0 + i;
+            ColumnNoise noise(sweep_seed, c);
+            const std::size_t cs = static_cast<std::size_t>(c);
+            std::size_t out = cs * static_cast<std::size_t>(num_beams);
+            for (int b = 0; b < num_beams; ++b) {
+              const std::size_t k = static_cast<std::size_t>(i * num_beams + b);
+              if (hit_geom[k] == RTC_INVALID_GEOMETRY_ID) continue;
+              if (dropout > 0.0 && noise.Uniform() < dropout) continue;
+              const float range_m = hit_t[k] + (sigma > 0.0f ? sigma * noise.Normal() : 0.0f);
+              if (range_m < min_range || range_m > max_range) continue;
+              slot_points[out] = range_m * dir_lidar[k];
+              slot_intensity[out] = kIntensityScale * Reflectivity(hit_geom[k]) * cos_incidence[k];
+              slot_ring[out] = static_cast<std::uint16_t>(b);
+              ++out;
+            }
+            column_hits[cs] = static_cast<int>(out - cs * static_cast<std::size_t>(num_beams));
+          }
         }
       });
 
