@@ -26,6 +26,8 @@ include(cmake/GlioDependencies.cmake)
 if(GLIO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Every test (and the glio processes the CLI and scenario tests start) reads this environment.
+  set(GLIO_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan.supp")
 endif()
 
 # Every module library target; each folder owns its own CMakeLists.txt.

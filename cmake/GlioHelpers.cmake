@@ -30,7 +30,11 @@ function(glio_add_test name)
   target_compile_definitions(${name} PRIVATE
     GLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   glio_set_warnings(${name})
+  set(environment "")
+  if(GLIO_TEST_ENVIRONMENT)
+    set(environment ENVIRONMENT "${GLIO_TEST_ENVIRONMENT}")
+  endif()
   gtest_discover_tests(${name}
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ${environment}
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -17,6 +17,9 @@ function(glio_add_scenario_test name)
             --out ${PROJECT_BINARY_DIR}/scenario_runs/${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(scenario_${name} PROPERTIES LABELS scenario TIMEOUT ${ARG_TIMEOUT})
+  if(GLIO_TEST_ENVIRONMENT)
+    set_tests_properties(scenario_${name} PROPERTIES ENVIRONMENT "${GLIO_TEST_ENVIRONMENT}")
+  endif()
 endfunction()
 
 # The scenario suite. Each runs its whole file in the loop and fails when one of its expect:
