@@ -37,14 +37,17 @@ foreach(module fusion worlds sim reports harness app)
   endif()
 endforeach()
 
-# The commit the build was configured from, for report.json ("git" key).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE GLIO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GLIO_GIT_COMMIT)
-  set(GLIO_GIT_COMMIT unknown)
-endif()
+# The commit that was built, for report.json ("git" key): regenerated at every build, rewritten
+# only when it changes.
+set(GLIO_GIT_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/glio_git_commit.h)
+add_custom_target(glio_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GLIO_GIT_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GlioGitCommit.cmake
+  BYPRODUCTS ${GLIO_GIT_COMMIT_HEADER}
+  COMMENT "Commit of the source tree")
 if(TARGET glio_harness)
-  target_compile_definitions(glio_harness PRIVATE GLIO_GIT_COMMIT="${GLIO_GIT_COMMIT}")
+  add_dependencies(glio_harness glio_git_commit)
+  target_include_directories(glio_harness PRIVATE ${PROJECT_BINARY_DIR}/generated)
 endif()
 
 if(BUILD_TESTING)

@@ -30,6 +30,10 @@ std::vector<std::string> Validate(const Config& c) {
     fail("fusion.gnss_sigma_*_m must grow fixed <= float <= single", c.gnss_sigma_fixed_m,
          c.gnss_sigma_single_m);
   }
+  if (c.ground.normal_cell_m < c.ground.cell_m) {
+    fail("fusion.ground.normal_cell_m must be >= fusion.ground.cell_m", c.ground.normal_cell_m,
+         c.ground.cell_m);
+  }
   return errors;
 }
 

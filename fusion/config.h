@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "fusion/ground.h"
+
 namespace fusion {
 
 enum class Mode {
@@ -65,9 +67,10 @@ struct Config {
   double initial_threshold_m = 0.5;  // tau before any model deviation was seen (KISS-ICP: 2)
   double range_noise_m = 0.1;        // delta_range of Eq. (12): range noise + map sampling
   int min_correspondences = 30;      // fewer: registration failed, the prior is kept
-  // Beyond the paper: point-to-plane residuals on ground voxels, point-to-point elsewhere
+  // Beyond the paper: point-to-plane residuals on ground points, point-to-point elsewhere
   // (fusion/registration.h explains the ground-ring bias it removes). false: pure Eq. (9).
   bool ground_plane_residual = true;
+  GroundConfig ground;  // the ground classifier (fusion/ground.h), keys fusion.ground.*
   bool parallel = true;              // ICP on TBB threads (same result for any thread count)
 
   // Observer (sec. 2.5, Eq. 13), DLIO defaults geo/Kq, Kgb, Kp, Kv, Kab.
@@ -122,6 +125,14 @@ void VisitFields(Config& c, V& v) {
   v.Value("range_noise_m", &c.range_noise_m, 0.0, 5.0);
   v.Value("min_correspondences", &c.min_correspondences, 3, 100000);
   v.Flag("ground_plane_residual", &c.ground_plane_residual);
+  v.Section("ground", [&] {
+    v.Value("cell_m", &c.ground.cell_m, 0.1, 10.0);
+    v.Value("band_m", &c.ground.band_m, 0.01, 2.0);
+    v.Value("min_depth_m", &c.ground.min_depth_m, 0.0, 10.0);
+    v.Value("step_m", &c.ground.step_m, 0.01, 5.0);
+    v.Value("normal_cell_m", &c.ground.normal_cell_m, 0.5, 50.0);
+    v.Value("max_tilt_deg", &c.ground.max_tilt_deg, 0.0, 89.0);
+  });
   v.Flag("parallel", &c.parallel);
   v.Value("gamma1", &c.gamma1, 0.0, 100.0);
   v.Value("gamma2", &c.gamma2, 0.0, 100.0);

@@ -47,6 +47,7 @@ Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
       extrinsics_(extrinsics),
       gravity_world_mps2_(0.0, 0.0, -config.gravity_mps2),
       map_(config.voxel_size_m, config.max_points_per_voxel),
+      ground_(config.ground),
       threshold_(config.max_range_m,
                  config.range_noise_m,
                  config.initial_threshold_m,

@@ -12,9 +12,7 @@
 #include "harness/scenario_loader.h"
 #include "reports/run_folder.h"
 
-#ifndef GLIO_GIT_COMMIT
-#define GLIO_GIT_COMMIT "unknown"
-#endif
+#include "glio_git_commit.h"  // generated: GLIO_GIT_COMMIT
 
 namespace harness {
 

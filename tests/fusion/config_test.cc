@@ -18,6 +18,10 @@ struct RangeChecker {
     if (*field < lo || *field > hi) bad.push_back(name);
   }
   void Flag(const char*, bool*) { ++count; }
+  template <class F>
+  void Section(const char*, F&& body) {
+    body();
+  }
   template <class T, class L>
   void Choice(const char*, T*, const L&) {
     ++count;
@@ -34,7 +38,7 @@ TEST(Config, DefaultsValidate) {
   RangeChecker v;
   VisitFields(c, v);
   EXPECT_TRUE(v.bad.empty()) << v.bad.front();
-  EXPECT_EQ(v.count, 38);
+  EXPECT_EQ(v.count, 44);
 }
 
 TEST(Config, RangesMustBeOrdered) {
@@ -49,6 +53,9 @@ TEST(Config, RangesMustBeOrdered) {
   EXPECT_EQ(Validate(c).size(), 1u);
   c = Config();
   c.gnss_sigma_float_m = 0.001;
+  EXPECT_EQ(Validate(c).size(), 1u);
+  c = Config();
+  c.ground.normal_cell_m = 0.5;
   EXPECT_EQ(Validate(c).size(), 1u);
   c = Config();
   c.self_box_m = 200.0;
