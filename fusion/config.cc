@@ -30,6 +30,11 @@ std::vector<std::string> Validate(const Config& c) {
     fail("fusion.gnss_sigma_*_m must grow fixed <= float <= single", c.gnss_sigma_fixed_m,
          c.gnss_sigma_single_m);
   }
+  // The classifier's column grid covers +-max_range_m: at most 2048 columns across (16 MB).
+  if (c.ground_plane_residual && 2.0 * c.max_range_m / c.ground.cell_m > 2048.0) {
+    fail("fusion.ground.cell_m must be >= fusion.max_range_m / 1024", c.ground.cell_m,
+         c.max_range_m);
+  }
   if (c.ground.normal_cell_m < c.ground.cell_m) {
     fail("fusion.ground.normal_cell_m must be >= fusion.ground.cell_m", c.ground.normal_cell_m,
          c.ground.cell_m);

@@ -58,6 +58,10 @@ TEST(Config, RangesMustBeOrdered) {
   c.ground.normal_cell_m = 0.5;
   EXPECT_EQ(Validate(c).size(), 1u);
   c = Config();
+  c.max_range_m = 200.0;
+  c.ground.cell_m = 0.1;  // a 4000 x 4000 column grid
+  EXPECT_EQ(Validate(c).size(), 1u);
+  c = Config();
   c.self_box_m = 200.0;
   EXPECT_FALSE(Validate(c).empty());
 }
