@@ -11,8 +11,9 @@ namespace fusion {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// A plane fit needs points spread over an area: at least 6, a second principal spread of 0.25 m
-// (about 1 m across) and a thickness below a quarter of it.
+// A plane fit needs points spread over an area: at least 20, a second principal spread (RMS) of
+// 0.5 m, so a ring with a few stray points beside it does not pass, and a thickness below a
+// quarter of that spread.
 constexpr double kMinFitPoints = 20.0;
 constexpr double kMinSpreadSq = 0.5 * 0.5;
 constexpr double kMaxThicknessRatio = 0.25 * 0.25;

@@ -7,9 +7,11 @@
 //    (the robot stands on the ground and tilts with it; canopy columns with no ground return do
 //    not count), and one of the 8 neighbouring columns has its lowest point within `step_m` of it
 //    (ground continues, even as a single ring; the foot of a lone trunk does not);
-//  - its normal is the least-squares plane of the ground points of its `normal_cell_m` cell when
-//    they spread over an area, else that of all ground points of the scan (single LiDAR rings
-//    far away are lines, which do not fix a plane), and only if it is within `max_tilt_deg` of up.
+//  - its normal is the least-squares plane of its `normal_cell_m` cell when the cell's ground
+//    points (20 at least) spread over an area: fitted first to the points within 5 cm of their
+//    column's lowest point, then to the ground points within 5 cm of that plane. Otherwise it is
+//    the plane of all ground points of the scan (single LiDAR rings far away are lines, which do
+//    not fix a plane). Planes steeper than `max_tilt_deg` are not ground.
 // Everything is in flat arrays around the LiDAR reused across scans (no allocation per point).
 #pragma once
 
