@@ -114,28 +114,32 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
   // Plane fits per coarse cell, twice. The first takes the points within kRefitBand of their
   // column's lowest point (the feet of trunks and low clutter in the band would tilt it), the
   // second the ground points within kRefitBand of the first plane.
-  for (const Eigen::Vector3f& p : points_world) {
+  // Each point is classified once here; the second fit reads the flags.
+  is_ground_.resize(points_world.size());
+  for (std::size_t i = 0; i < points_world.size(); ++i) {
+    const Eigen::Vector3f& p = points_world[i];
     const int f = FineIndex(p);
-    if (!IsGround(p, f) || p.z() - lowest_[static_cast<std::size_t>(f)] > kRefitBand) continue;
+    is_ground_[i] = IsGround(p, f) ? 1 : 0;
+    if (is_ground_[i] == 0 || p.z() - lowest_[static_cast<std::size_t>(f)] > kRefitBand) continue;
     coarse_sums_[static_cast<std::size_t>(CoarseIndex(p))].Add((p - origin_).cast<double>());
   }
-  std::vector<Eigen::Vector4f>& planes = planes_;  // (n, -n . centroid) relative to origin_
-  planes.assign(num_coarse, Eigen::Vector4f::Zero());
+  planes_.assign(num_coarse, Eigen::Vector4f::Zero());
   for (std::size_t c = 0; c < num_coarse; ++c) {
     const Eigen::Vector3f n = FitNormal(coarse_sums_[c]);
     if (n.isZero()) continue;
     const Eigen::Vector3f centroid = (coarse_sums_[c].s / coarse_sums_[c].n).cast<float>();
-    planes[c] = Eigen::Vector4f(n.x(), n.y(), n.z(), -n.dot(centroid));
+    planes_[c] = Eigen::Vector4f(n.x(), n.y(), n.z(), -n.dot(centroid));
     coarse_sums_[c] = PlaneSums{};
   }
   PlaneSums all;
   num_ground_ = 0;
-  for (const Eigen::Vector3f& p : points_world) {
-    if (!IsGround(p, FineIndex(p))) continue;
+  for (std::size_t i = 0; i < points_world.size(); ++i) {
+    if (is_ground_[i] == 0) continue;
     ++num_ground_;
+    const Eigen::Vector3f& p = points_world[i];
     const std::size_t c = static_cast<std::size_t>(CoarseIndex(p));
     const Eigen::Vector3f d = p - origin_;
-    const Eigen::Vector4f& plane = planes[c];
+    const Eigen::Vector4f& plane = planes_[c];
     if (!plane.isZero()) {
       if (std::abs(plane.head<3>().dot(d) + plane(3)) > kRefitBand) continue;
       coarse_sums_[c].Add(d.cast<double>());
@@ -150,8 +154,8 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
     scan_normal_.setZero();
   }
   for (std::size_t c = 0; c < num_coarse; ++c) {
-    const Eigen::Vector3f n = planes[c].isZero() ? Eigen::Vector3f::Zero()
-                                                 : FitNormal(coarse_sums_[c]);
+    const Eigen::Vector3f n = planes_[c].isZero() ? Eigen::Vector3f::Zero()
+                                                  : FitNormal(coarse_sums_[c]);
     if (n.isZero()) {
       normals_[c] = scan_normal_;  // a line or too few points: the scan's plane
     } else if (n.z() >= min_cos_tilt_) {

@@ -77,7 +77,8 @@ class GroundClassifier {
   std::vector<float> lowest_;             // per fine cell
   std::vector<std::uint8_t> supported_;   // per fine cell: ground continues into neighbours
   std::vector<PlaneSums> coarse_sums_;    // per coarse cell
-  std::vector<Eigen::Vector4f> planes_;   // per coarse cell: first fit (zero: none)
+  std::vector<Eigen::Vector4f> planes_;   // per coarse cell: first fit (n, -n . centroid), or zero
+  std::vector<std::uint8_t> is_ground_;   // per point of the last Estimate
   std::vector<Eigen::Vector3f> normals_;  // per coarse cell (zero: not ground)
   Eigen::Vector3f scan_normal_ = Eigen::Vector3f::UnitZ();
   std::size_t num_ground_ = 0;

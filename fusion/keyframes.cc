@@ -32,10 +32,4 @@ std::size_t KeyframeMap::NumPoints() const {
   return n;
 }
 
-std::size_t KeyframeMap::MemoryBytes() const {
-  std::size_t bytes = keyframes_.capacity() * sizeof(Keyframe);
-  for (const Keyframe& k : keyframes_) bytes += k.points_world.capacity() * sizeof(Eigen::Vector3f);
-  return bytes;
-}
-
 }  // namespace fusion

@@ -20,15 +20,22 @@ class KeyframeMap {
   bool IsKeyframe(const Eigen::Isometry3d& T_world_body,
                   double distance_m,
                   double rotation_rad) const;
-  void Add(Keyframe keyframe) { keyframes_.push_back(std::move(keyframe)); }
+  void Add(Keyframe keyframe) {
+    point_bytes_ += keyframe.points_world.capacity() * sizeof(Eigen::Vector3f);
+    keyframes_.push_back(std::move(keyframe));
+  }
   std::vector<Keyframe>& keyframes() { return keyframes_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
   std::size_t NumPoints() const;
-  // Bytes held by the keyframes' point arrays.
-  std::size_t MemoryBytes() const;
+  // Bytes held by the keyframes and their point arrays (kept as keyframes are added: the core
+  // reads it after every scan).
+  std::size_t MemoryBytes() const {
+    return keyframes_.capacity() * sizeof(Keyframe) + point_bytes_;
+  }
 
  private:
   std::vector<Keyframe> keyframes_;
+  std::size_t point_bytes_ = 0;
 };
 
 }  // namespace fusion

@@ -92,7 +92,7 @@ void Odometry::AddImu(const ImuSample& s) {
   if (pending_scan_ && s.t_s >= pending_end_s_) {
     PointCloud c = std::move(*pending_scan_);
     pending_scan_.reset();
-    ProcessScan(c);
+    ProcessScan(c, pending_end_s_);
   }
 }
 
@@ -270,7 +270,7 @@ void Odometry::AddGnss(const GnssFix& f) {
 void Odometry::AddScan(const PointCloud& c) {
   const double t_end = ScanEnd(c);
   if (!UsesImu()) {
-    ProcessScan(c);
+    ProcessScan(c, t_end);
     return;
   }
   if (!state_.initialized) {
@@ -280,10 +280,10 @@ void Odometry::AddScan(const PointCloud& c) {
   if (pending_scan_) {
     PointCloud p = std::move(*pending_scan_);
     pending_scan_.reset();
-    ProcessScan(p);
+    ProcessScan(p, pending_end_s_);
   }
   if (last_imu_t_s_ >= t_end) {
-    ProcessScan(c);
+    ProcessScan(c, t_end);
   } else {
     pending_scan_ = c;
     pending_end_s_ = t_end;
@@ -294,7 +294,7 @@ void Odometry::Flush() {
   if (!pending_scan_) return;
   PointCloud p = std::move(*pending_scan_);
   pending_scan_.reset();
-  ProcessScan(p);
+  ProcessScan(p, pending_end_s_);
 }
 
 void Odometry::BuildImuTrajectory(const NavState& start,
@@ -371,12 +371,11 @@ void Odometry::BuildConstantVelocityTrajectory(double t_end_s, ImuTrajectory* tr
   traj->Add(seg);
 }
 
-void Odometry::ProcessScan(const PointCloud& cloud) {
+void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   const auto t0 = Clock::now();
   ScanRecord rec;
   rec.t_start_s = cloud.t_start_s;
   rec.points_in = cloud.size();
-  const double t_end = ScanEnd(cloud);
   if (cloud.time_offset_s.size() != cloud.size() && !cloud.empty()) {
     rec.faults |= kFaultMalformedScan;
     ++faults_.malformed_scans;

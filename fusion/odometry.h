@@ -166,7 +166,8 @@ class Odometry {
   bool UsesGnss() const { return config_.mode == Mode::kGlio; }
   void FinishCalibration(double t_s);
   void PropagateLive(const ImuSample& s);
-  void ProcessScan(const PointCloud& c);
+  // `t_end_s`: ScanEnd(c), computed once by AddScan.
+  void ProcessScan(const PointCloud& c, double t_end_s);
   void BuildImuTrajectory(const NavState& start, double t_end_s, ImuTrajectory* traj) const;
   void BuildConstantVelocityTrajectory(double t_end_s, ImuTrajectory* traj) const;
   // GNSS body position in W at time t from a fix (lever arm removed with the attitude at t).

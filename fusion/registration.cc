@@ -28,6 +28,12 @@ struct NormalEquations {
 // the number of threads (determinism with TBB).
 constexpr std::size_t kBlockPoints = 1024;
 
+// KISS-ICP's Geman-McClure weight of a squared residual, kernel scale k: k^2 / (k + r^2)^2.
+double GemanMcClureWeight(double residual_sq, double kernel) {
+  const double denom = kernel + residual_sq;
+  return kernel * kernel / (denom * denom);
+}
+
 void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      const std::vector<Eigen::Vector3f>* normals,
                      std::size_t begin,
@@ -38,7 +44,6 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      float tau,
                      double kernel,
                      NormalEquations* out) {
-  const double kernel_sq = kernel * kernel;
   NormalEquations ne;
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3f p = R * source_world[i] + t;
@@ -53,8 +58,7 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
       // rotation, J = n^T [I, -[p]x] = [n^T, (p x n)^T] (registration.h).
       const Eigen::Vector3d nrm = (R * (*normals)[i]).cast<double>();
       const double r = nrm.dot((p - q).cast<double>());
-      const double denom = kernel + r * r;
-      const double w = kernel_sq / (denom * denom);
+      const double w = GemanMcClureWeight(r * r, kernel);
       Eigen::Matrix<double, 6, 1> J;
       J.head<3>() = nrm;
       J.tail<3>() = pd.cross(nrm);
@@ -64,8 +68,7 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
       continue;
     }
     const Eigen::Vector3d r = (p - q).cast<double>();
-    const double denom = kernel + r.squaredNorm();
-    const double w = kernel_sq / (denom * denom);
+    const double w = GemanMcClureWeight(r.squaredNorm(), kernel);
     // Left perturbation: d(Exp(xi) p)/d xi = [I, -[p]x] with xi = (dt, dtheta).
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>().setIdentity();

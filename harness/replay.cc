@@ -334,10 +334,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
     mode_report.gnss = CountGnss(result.gnss);
     mode_report.timing = ComputeTiming(result.scan_ms, result.total_s, result.data_s);
   }
-  mode_report.faults = FaultsJson(result.faults, result.records);
-  mode_report.memory = MemoryFromRecords(result.records);
-  mode_report.gnss.accepted = result.gnss_counts.accepted;
-  mode_report.gnss.rejected = result.gnss_counts.received - result.gnss_counts.accepted;
+  FillCoreCounts(result.faults, result.gnss_counts, result.records, &mode_report);
   report.runs.emplace_back(mode, mode_report);
   report.passed = true;
 

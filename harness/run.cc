@@ -57,6 +57,16 @@ nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& f,
   return j;
 }
 
+void FillCoreCounts(const fusion::FaultCounters& faults,
+                    const fusion::GnssCounters& gnss,
+                    const std::vector<fusion::ScanRecord>& records,
+                    reports::ModeReport* report) {
+  report->faults = FaultsJson(faults, records);
+  report->memory = MemoryFromRecords(records);
+  report->gnss.accepted = gnss.accepted;
+  report->gnss.rejected = gnss.received - gnss.accepted;
+}
+
 nlohmann::ordered_json CheckExpect(const std::string& mode, const Expect& expect,
                                    const reports::ModeReport& report,
                                    std::vector<std::string>* failed) {
@@ -174,10 +184,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
     inputs.sim_s = loop.sim_s;
     MetricsOptions metric_options;
     RunMetrics m = ComputeRunMetrics(inputs, metric_options);
-    m.report.faults = FaultsJson(run.faults, run.records);
-    m.report.memory = MemoryFromRecords(run.records);
-    m.report.gnss.accepted = run.gnss_counts.accepted;
-    m.report.gnss.rejected = run.gnss_counts.received - run.gnss_counts.accepted;
+    FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
     all_errors.insert(all_errors.end(), m.errors.begin(), m.errors.end());
     report.runs.emplace_back(run.mode, m.report);
     metrics.push_back(std::move(m));
