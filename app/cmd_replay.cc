@@ -129,7 +129,7 @@ void RegisterReplay(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Run folder to write (default replay_out)")
       ->type_name("DIR");
   cmd->add_option("--mode", args->mode, "Fusion mode (default glio)")
-      ->check(CLI::IsMember({"glio", "lio", "lo"}));
+      ->check(CLI::IsMember({"glio", "lio", "lo", "gnss"}));
   cmd->add_option("--preset", args->preset,
                   "Dataset preset: topic names and extrinsics (used when the data has none)")
       ->check(CLI::IsMember({"nclt", "urbannav", "m2dgr", "orchard"}));

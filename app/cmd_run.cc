@@ -33,7 +33,7 @@ struct RunArgs {
 
 std::vector<std::string> ModesOf(const std::string& mode, const harness::Scenario& scenario) {
   if (mode.empty()) return scenario.modes;
-  if (mode == "all") return {"glio", "lio", "lo"};
+  if (mode == "all") return {"glio", "lio", "lo", "gnss"};
   harness::ParseMode(mode);  // throws InputError on an unknown name
   return {mode};
 }
@@ -93,9 +93,9 @@ void RegisterRun(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Run folder to write (default: runs/<scenario name>)")
       ->type_name("DIR");
   cmd->add_option("--mode", args->mode,
-                  "Fusion mode(s): glio, lio, lo, or all (the three on the same sensor data); "
+                  "Fusion mode(s): glio, lio, lo, gnss (GNSS only, IMU-propagated), or all (the four on the same sensor data); "
                   "default: the scenario's run.modes")
-      ->check(CLI::IsMember({"glio", "lio", "lo", "all"}));
+      ->check(CLI::IsMember({"glio", "lio", "lo", "gnss", "all"}));
   cmd->add_flag("--print-config", args->print_config,
                 "Print the fully merged scenario (file + --set + --seed) as YAML and exit");
   cmd->add_flag("--sim-only", args->sim_only,

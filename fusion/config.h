@@ -14,6 +14,15 @@ enum class Mode {
   kGlio,  // full pipeline of the paper
   kLio,   // without GNSS (DLIO-like)
   kLo,    // LiDAR only, constant-velocity deskew (KISS-ICP-like)
+  // Beyond the paper: GNSS only, the IMU-propagated fixes with the same GNSS checks (status,
+  // satellites, Eq. 5), no LiDAR; the baseline every report compares glio against.
+  kGnss,
+};
+
+// How glio fuses GNSS (fusion/gnss_filter.h).
+enum class GnssFusion {
+  kFilter,  // beyond the paper: drift / alignment / bias / latency filter on the output frame
+  kPaper,   // the paper's: each fix into the Eq. (7) prior and the observer, weighted per fix
 };
 
 inline const char* ToString(Mode m) {
@@ -24,9 +33,15 @@ inline const char* ToString(Mode m) {
       return "lio";
     case Mode::kLo:
       return "lo";
+    case Mode::kGnss:
+      return "gnss";
   }
   return "glio";
 }
+
+// Modes that read GNSS fixes / LiDAR sweeps.
+inline bool UsesGnss(Mode m) { return m == Mode::kGlio || m == Mode::kGnss; }
+inline bool UsesLidar(Mode m) { return m != Mode::kGnss; }
 
 struct Config {
   Mode mode = Mode::kGlio;
@@ -45,6 +60,29 @@ struct Config {
   double gnss_velocity_kappa = 0.0;    // kappa of the Eq. (7) velocity term (paper: 1)
   double gnss_yaw_baseline_m = 5.0;    // T_W_G yaw: travel before the first track alignment
   double gnss_yaw_freeze_m = 40.0;     // T_W_G yaw: refined until this track length
+  // Error-aware fusion (fusion/gnss_filter.h). The correlation times of the receiver's bias per
+  // status are assumptions from how each solution is formed (Groves 2013, sec. 9.3-9.4, 10.4):
+  // a fixed solution's residual error is carrier multipath, correlated over seconds; a float
+  // solution's is dominated by the float ambiguities, which converge over tens of seconds; a
+  // single solution's by code multipath and atmosphere, correlated over a minute and more.
+  GnssFusion gnss_fusion = GnssFusion::kFilter;
+  double gnss_bias_tau_fixed_s = 5.0;
+  double gnss_bias_tau_float_s = 20.0;
+  double gnss_bias_tau_single_s = 60.0;
+  double gnss_bias_fraction = 0.9;    // share of a fix's variance that is the slow bias
+  double gnss_latency_sigma_s = 0.1;  // prior 1-sigma of the fix latency (PX4 assumes 0.11 s)
+  double gnss_gate_chi2 = 16.27;      // innovation and displacement gates: chi^2(3) at 99.9 %
+  int gnss_adaptive_window = 50;      // fixes in the innovation-based noise adaptation
+  // Fixes rejected without a break for this long re-align the filter (gnss_filter.h). Longer
+  // than a wrong integer fix survives before the satellites' motion exposes it (tens of seconds,
+  // an assumption: REALISM-FACTS part 2 sec. 4 found no published duration).
+  double gnss_realign_s = 60.0;
+  // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
+  // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
+  // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m
+  // stays the per-fix weight of gnss_fusion: paper; as a floor it would claim 5 cm of drift per
+  // keyframe, ten times what the estimate and the lio runs show.)
+  double registration_drift_floor_m = 0.001;
 
   // IMU (sec. 2.1 (2)).
   double imu_calibration_s = 3.0;  // static bias calibration, sec. 2.1 (2)
@@ -99,7 +137,8 @@ std::vector<std::string> Validate(const Config& config);
 // Scenario keys (protocol: worlds/world_config.h).
 template <class V>
 void VisitFields(Config& c, V& v) {
-  v.Choice("mode", &c.mode, {{"glio", Mode::kGlio}, {"lio", Mode::kLio}, {"lo", Mode::kLo}});
+  v.Choice("mode", &c.mode,
+           {{"glio", Mode::kGlio}, {"lio", Mode::kLio}, {"lo", Mode::kLo}, {"gnss", Mode::kGnss}});
   v.Value("gnss_health_distance_m", &c.gnss_health_distance_m, 0.1, 100.0);
   v.Value("registration_check_m", &c.registration_check_m, 0.01, 10.0);
   v.Value("gnss_min_satellites", &c.gnss_min_satellites, 0, 64);
@@ -111,6 +150,17 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_velocity_kappa", &c.gnss_velocity_kappa, 0.0, 1.0);
   v.Value("gnss_yaw_baseline_m", &c.gnss_yaw_baseline_m, 0.5, 1000.0);
   v.Value("gnss_yaw_freeze_m", &c.gnss_yaw_freeze_m, 0.5, 10000.0);
+  v.Choice("gnss_fusion", &c.gnss_fusion,
+           {{"filter", GnssFusion::kFilter}, {"paper", GnssFusion::kPaper}});
+  v.Value("gnss_bias_tau_fixed_s", &c.gnss_bias_tau_fixed_s, 0.01, 3600.0);
+  v.Value("gnss_bias_tau_float_s", &c.gnss_bias_tau_float_s, 0.01, 3600.0);
+  v.Value("gnss_bias_tau_single_s", &c.gnss_bias_tau_single_s, 0.01, 3600.0);
+  v.Value("gnss_bias_fraction", &c.gnss_bias_fraction, 0.0, 0.99);
+  v.Value("gnss_latency_sigma_s", &c.gnss_latency_sigma_s, 0.0, 2.0);
+  v.Value("gnss_gate_chi2", &c.gnss_gate_chi2, 1.0, 1e6);
+  v.Value("gnss_adaptive_window", &c.gnss_adaptive_window, 1, 100000);
+  v.Value("gnss_realign_s", &c.gnss_realign_s, 1.0, 1e5);
+  v.Value("registration_drift_floor_m", &c.registration_drift_floor_m, 0.0, 10.0);
   v.Value("imu_calibration_s", &c.imu_calibration_s, 0.5, 30.0);
   v.Value("imu_max_gap_s", &c.imu_max_gap_s, 0.001, 10.0);
   v.Value("imu_max_horizontal_accel_mps2", &c.imu_max_horizontal_accel_mps2, 0.1, 1000.0);

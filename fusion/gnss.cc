@@ -47,6 +47,10 @@ const char* ToString(GnssReject r) {
       return "not_aligned";
     case GnssReject::kStale:
       return "stale";
+    case GnssReject::kInnovation:
+      return "innovation_chi2";
+    case GnssReject::kDisplacement:
+      return "displacement_chi2";
   }
   return "accepted";
 }
@@ -130,6 +134,7 @@ void EnuAlignment::Solve() {
   }
   cg /= sw;
   cw /= sw;
+  sigma_m_ = std::sqrt(static_cast<double>(enu_.size()) / sw);
   double s_cos = 0.0;
   double s_sin = 0.0;
   for (std::size_t i = 0; i < enu_.size(); ++i) {

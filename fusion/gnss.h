@@ -34,7 +34,16 @@ class GaussKruger {
 };
 
 // Why a fix was not used.
-enum class GnssReject { kNone = 0, kNoFix, kFewSatellites, kHealthDistance, kNotAligned, kStale };
+enum class GnssReject {
+  kNone = 0,
+  kNoFix,
+  kFewSatellites,
+  kHealthDistance,
+  kNotAligned,
+  kStale,
+  kInnovation,    // gnss_filter.h: innovation chi^2 against the prediction
+  kDisplacement,  // gnss_filter.h: displacement chi^2 against the odometry's
+};
 const char* ToString(GnssReject r);
 
 // Sec. 2.1 (3): a fix without a solution or with fewer than `min_satellites` is discarded.
@@ -76,6 +85,8 @@ class EnuAlignment {
   bool frozen() const { return frozen_; }
   double yaw_rad() const { return yaw_rad_; }
   double track_length_m() const { return track_length_m_; }
+  // 1-sigma of the fixes it was solved from (the root of the mean inverse weight).
+  double sigma_m() const { return sigma_m_; }
   // ENU -> world; identity rotation and first-fix translation until the yaw is known.
   const Eigen::Isometry3d& T_world_enu() const { return T_world_enu_; }
 
@@ -90,6 +101,7 @@ class EnuAlignment {
   bool frozen_ = false;
   double yaw_rad_ = 0.0;
   double track_length_m_ = 0.0;
+  double sigma_m_ = 0.0;
 };
 
 }  // namespace fusion

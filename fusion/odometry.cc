@@ -14,8 +14,13 @@
 //  - T_W_G's yaw is estimated from the GNSS and odometry tracks (fusion/gnss.h).
 //  - ground points register point-to-plane, everything else point-to-point as in Eq. (9)
 //    (fusion/registration.h: the ground-ring bias of point-to-point ICP).
+//  - gnss_fusion: filter (the default): the LiDAR-inertial odometry runs as in mode lio and GNSS
+//    corrects its output frame through a filter that models drift, alignment, receiver bias and
+//    latency (fusion/gnss_filter.h: why fusing each fix as independent made glio worse than lio).
+//    The GNSS-weighted prior and observer input above are gnss_fusion: paper.
 #include "fusion/odometry.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,6 +68,15 @@ Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
   icp_config_.convergence = config.icp_convergence;
   icp_config_.min_correspondences = config.min_correspondences;
   icp_config_.parallel = config.parallel;
+}
+
+Eigen::Isometry3d Odometry::OutputCorrection() const {
+  return filter_.initialized() ? filter_.Correction() : Eigen::Isometry3d::Identity();
+}
+
+Eigen::Isometry3d Odometry::WorldFromEnu() const {
+  return filter_.initialized() ? filter_.AlignmentCorrection() * filter_T_world_enu0_
+                               : alignment_.T_world_enu();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -166,7 +180,7 @@ StampedPose Odometry::LatestPose() const {
     return p;
   }
   p.t_s = live_.t_s;
-  p.T_world_body = live_.T_world_body();
+  p.T_world_body = OutputCorrection() * live_.T_world_body();
   return p;
 }
 
@@ -181,8 +195,7 @@ double Odometry::GnssWeight(double sigma_m) const {
 Eigen::Vector3d Odometry::GnssBodyInWorld(const AcceptedFix& f,
                                           const Eigen::Quaterniond& q_world_body) const {
   // Lever arm: p_body = T_W_G p_antenna^G - R_W_R t_body_antenna.
-  return alignment_.T_world_enu() * f.p_enu_antenna -
-         q_world_body * extrinsics_.T_body_antenna.translation();
+  return WorldFromEnu() * f.p_enu_antenna - q_world_body * extrinsics_.T_body_antenna.translation();
 }
 
 void Odometry::AddGnss(const GnssFix& f) {
@@ -246,11 +259,13 @@ void Odometry::AddGnss(const GnssFix& f) {
       return reject(GnssReject::kHealthDistance);
     }
   } else {
-    // Eq. (5): health check against the predicted position.
-    AcceptedFix probe = a;
-    const Eigen::Vector3d p_gnss = GnssBodyInWorld(probe, live_.q_world_body);
+    // Eq. (5): health check against the predicted position (in W: through the filter's
+    // correction of the odometry frame, identity without it).
+    const Eigen::Isometry3d C = OutputCorrection();
+    const Eigen::Vector3d p_gnss =
+        GnssBodyInWorld(a, Eigen::Quaterniond(C.linear()) * live_.q_world_body);
     double d2 = 0.0;
-    if (!GnssHealthy(p_gnss, p_pred, config_.gnss_health_distance_m, &d2)) {
+    if (!GnssHealthy(p_gnss, C * p_pred, config_.gnss_health_distance_m, &d2)) {
       ++gnss_counts_.rejected_health;
       ++faults_.gnss_jumps;
       scan_gnss_jump_ = true;
@@ -442,6 +457,10 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   last_scan_start_s_ = cloud.t_start_s;
   last_scan_span_s_ = t_end - cloud.t_start_s;
   last_scan_end_s_ = t_end;
+  if (!UsesLidar()) {
+    ProcessGnssOnly(t_prev, t_end, t0, &rec);
+    return;
+  }
 
   // -- Sec. 2.1 (1): finite points, range limits, 1 m^3 self box; map-resolution subsampling.
   const float min_sq = static_cast<float>(config_.min_range_m * config_.min_range_m);
@@ -491,7 +510,7 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   }
   NavState prior_end = trajectory_.At(t_end);
   const AcceptedFix* fix = nullptr;
-  if (UsesGnss() && alignment_.has_yaw()) {
+  if (UsesGnss() && !FiltersGnss() && alignment_.has_yaw()) {
     for (const AcceptedFix& f : fixes_) {
       if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))
         fix = &f;
@@ -578,6 +597,16 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
     if (icp.ok) {
       registered = true;
       T_reg = icp.T_correction * T_prior;
+      if (FiltersGnss()) {
+        // Registration covariance about the sensor (fusion/registration.h), eps = (1 cm)^2: the
+        // range precision class of the presets' LiDARs (RS-Ruby Plus +-3 cm, OS1 +-1.5-5 cm), so
+        // a perfectly flat voxel does not claim unbounded information.
+        StoreRegistrationCovariance(
+            RegistrationCovariance(source_world_, map_, icp.T_correction, rec.tau_m,
+                                   (T_reg * extrinsics_.T_body_lidar).translation(), 1e-4,
+                                   config_.parallel),
+            &rec);
+      }
       // Model deviation between the IMU/GNSS prediction and the registration feeds tau.
       threshold_.Update(T_prior.inverse() * T_reg);
     } else {
@@ -641,14 +670,14 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   // between keyframes. (With the paper's pure point-to-point residual the standstill keyframe's
   // ground rings held the estimate at the start; the ground residuals of registration.h remove
   // that bias.)
+  bool keyframe = false;
   if (!empty) {
     const Eigen::Isometry3d correction = T_meas * T_prior.inverse();
     const Eigen::Matrix3f Rc = correction.linear().cast<float>();
     const Eigen::Vector3f tc = correction.translation().cast<float>();
     for (Eigen::Vector3f& p : deskewed_world_) p = Rc * p + tc;
-    const bool keyframe =
-        keyframes_.IsKeyframe(T_meas, config_.keyframe_distance_m,
-                              config_.keyframe_rotation_deg * Extrinsics::kPi / 180.0);
+    keyframe = keyframes_.IsKeyframe(T_meas, config_.keyframe_distance_m,
+                                     config_.keyframe_rotation_deg * Extrinsics::kPi / 180.0);
     if (keyframe || config_.map_every_scan || !UsesImu() || !map_has_data_) {
       map_.AddPoints(deskewed_world_);
       map_has_data_ = true;
@@ -681,41 +710,201 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   }
 
   // -- T_W_G: translation and yaw from the tracks (beyond the paper), using this sweep's
-  // registered trajectory at the fix times.
+  // registered trajectory at the fix times; with gnss_fusion: filter, the filter (drift at a
+  // keyframe, then the sweep's fixes) once the tracks gave a first T_W_G.
   if (UsesGnss()) {
     const Eigen::Isometry3d correction = T_meas * T_prior.inverse();
-    for (const AcceptedFix& f : fixes_) {
-      if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
-      const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
-      const Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
-      alignment_.AddPair(f.p_enu_antenna, p_ant, f.sigma_m, config_.gnss_yaw_baseline_m,
-                         config_.gnss_yaw_freeze_m);
+    if (FiltersGnss()) {
+      if (!registered) {
+        // No registration: the sweep followed the IMU prediction. Its drift is bounded here by a
+        // tenth of the sweep's motion (an assumption: a bias-corrected IMU predicts 0.1 s of
+        // ground-vehicle motion far better than that).
+        Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+        const NavState start = trajectory_.At(t_prev);
+        const double d = (prior_end.p_world_body - start.p_world_body).norm();
+        const double yaw =
+            Eigen::AngleAxisd(prior_end.q_world_body * start.q_world_body.conjugate()).angle();
+        cov.topLeftCorner<3, 3>().diagonal().setConstant(0.01 * d * d);
+        cov(5, 5) = 0.01 * yaw * yaw;
+        StoreRegistrationCovariance(cov, nullptr);
+      }
+      UpdateGnssFilter(correction, t_prev, t_end, keyframe || !registered,
+                       (T_meas * extrinsics_.T_body_lidar).translation(), &rec);
+    } else {
+      AddAlignmentPairs(correction, t_prev, t_end);
     }
     while (!fixes_.empty() && fixes_.front().t_s < t_end - 1.0) fixes_.pop_front();
   }
+  PublishScan(t_end, registered, t0, t4, &rec);
+}
 
-  // -- Outputs.
+void Odometry::StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov,
+                                           ScanRecord* rec) {
+  reg_cov_ = cov;
+  const double floor2 = config_.registration_drift_floor_m * config_.registration_drift_floor_m;
+  reg_cov_.topLeftCorner<3, 3>().diagonal().array() += floor2;
+  if (rec == nullptr) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(reg_cov_.topLeftCorner<3, 3>());
+  rec->reg_sigma_min_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+  rec->reg_sigma_max_m = std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+  rec->reg_sigma_yaw_deg = std::sqrt(std::max(0.0, reg_cov_(5, 5))) * 180.0 / Extrinsics::kPi;
+}
+
+void Odometry::PublishScan(
+    double t_end, bool registered, Clock::time_point t0, Clock::time_point t4, ScanRecord* rec) {
+  const Eigen::Isometry3d C = OutputCorrection();
   state_.t_s = t_end;
-  state_.T_world_body = observer_.nav.T_world_body();
-  state_.v_world_body_mps = observer_.nav.v_world_body;
+  state_.T_world_body = C * observer_.nav.T_world_body();
+  state_.v_world_body_mps = C.linear() * observer_.nav.v_world_body;
   state_.accel_bias_mps2 = observer_.accel_bias_mps2;
   state_.gyro_bias_radps = observer_.gyro_bias_radps;
-  state_.T_world_enu = alignment_.T_world_enu();
+  state_.T_world_enu = WorldFromEnu();
   state_.gnss_origin_set = alignment_.has_translation();
   state_.gnss_yaw_known = alignment_.has_yaw();
   state_.registration_ok = registered;
   state_.initialized = true;
-  state_.degraded = !registered || rec.faults != 0;
+  state_.degraded = (UsesLidar() && !registered) || rec->faults != 0;
   scan_poses_.push_back({t_end, state_.T_world_body});
   if (UsesImu()) RepropagateLive();
   const auto t5 = Clock::now();
-  rec.times.map_ms = Ms(t4, t5);
-  rec.times.total_ms = Ms(t0, t5);
-  rec.local_map_bytes = map_.MemoryBytes();
-  rec.keyframe_map_bytes = keyframes_.MemoryBytes();
-  rec.keyframes = keyframes_.keyframes().size();
-  last_record_ = rec;
-  records_.push_back(rec);
+  rec->times.map_ms = Ms(t4, t5);
+  rec->times.total_ms = Ms(t0, t5);
+  rec->local_map_bytes = map_.MemoryBytes();
+  rec->keyframe_map_bytes = keyframes_.MemoryBytes();
+  rec->keyframes = keyframes_.keyframes().size();
+  last_record_ = *rec;
+  records_.push_back(*rec);
+}
+
+void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end) {
+  for (const AcceptedFix& f : fixes_) {
+    if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
+    const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
+    Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
+    if (!UsesLidar()) {
+      // Mode gnss has no odometry track: the antenna track is dead-reckoned along the body's
+      // heading (x forward) with the fixes' step lengths, valid for a vehicle driving forwards.
+      // A step is taken once the fix moved kDrStepM: the white noise of the fixes lengthens a
+      // step by about sigma^2 / (2 step), under 1 % for float fixes over a metre.
+      constexpr double kDrStepM = 1.0;
+      if (!dr_started_) {
+        dr_world_ = p_ant;
+        dr_prev_enu_ = f.p_enu_antenna;
+        dr_started_ = true;
+      } else {
+        const double step = (f.p_enu_antenna - dr_prev_enu_).head<2>().norm();
+        if (step < kDrStepM) continue;
+        Eigen::Vector3d heading = T_wb.linear().col(0);
+        heading.z() = 0.0;
+        if (heading.norm() > 1e-9) heading.normalize();
+        dr_world_ += heading * step;
+        dr_world_.z() = p_ant.z();
+        dr_prev_enu_ = f.p_enu_antenna;
+      }
+      p_ant = dr_world_;
+    }
+    alignment_.AddPair(f.p_enu_antenna, p_ant, f.sigma_m, config_.gnss_yaw_baseline_m,
+                       config_.gnss_yaw_freeze_m);
+  }
+}
+
+void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
+                                double t_prev,
+                                double t_end,
+                                bool drifted,
+                                const Eigen::Vector3d& sensor_odom,
+                                ScanRecord* rec) {
+  if (!filter_.initialized()) {
+    AddAlignmentPairs(correction, t_prev, t_end);
+    if (!alignment_.has_yaw()) return;
+    // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
+    // over the track length (a lateral error sigma at each end of the baseline).
+    GnssFilterConfig fc;
+    fc.bias_tau_s = {1.0, config_.gnss_bias_tau_single_s, config_.gnss_bias_tau_float_s,
+                     config_.gnss_bias_tau_fixed_s};
+    fc.bias_fraction = config_.gnss_bias_fraction;
+    fc.latency_sigma_s = config_.gnss_latency_sigma_s;
+    fc.gate_chi2 = config_.gnss_gate_chi2;
+    fc.adaptive_window = config_.gnss_adaptive_window;
+    fc.realign_s = config_.gnss_realign_s;
+    fc.alignment_sigma_m = alignment_.sigma_m();
+    fc.alignment_sigma_rad =
+        std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
+    filter_ = GnssFilter(fc);
+    filter_.Initialize(t_end);
+    filter_T_world_enu0_ = alignment_.T_world_enu();
+    return;
+  }
+  const Eigen::Vector3d lever = extrinsics_.T_body_antenna.translation();
+  for (const AcceptedFix& f : fixes_) {
+    if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
+    const NavState at = trajectory_.At(f.t_s);
+    const Eigen::Isometry3d T_wb = correction * at.T_world_body();
+    const GnssDecision d = filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna,
+                                          T_wb * lever, correction.linear() * at.v_world_body,
+                                          f.status, f.sigma_m, reg_cov_.topLeftCorner<3, 3>());
+    rec->gnss_nis = filter_.last_nis();
+    gnss_counts_.realignments = filter_.realignments();
+    gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
+    gnss_counts_.latency_s = filter_.latency_s();
+    if (d == GnssDecision::kAccepted) {
+      ++rec->gnss_filter_accepted;
+      ++gnss_counts_.used;
+      rec->gnss_used = true;
+      continue;
+    }
+    ++rec->gnss_filter_rejected;
+    if (d == GnssDecision::kRejectedInnovation) {
+      ++gnss_counts_.rejected_innovation;
+      rec->gnss_last_reject = GnssReject::kInnovation;
+    } else {
+      ++gnss_counts_.rejected_displacement;
+      rec->gnss_last_reject = GnssReject::kDisplacement;
+    }
+  }
+  if (drifted) {
+    Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+    q.topLeftCorner<3, 3>() = reg_cov_.topLeftCorner<3, 3>();
+    q.topRightCorner<3, 1>() = reg_cov_.block<3, 1>(0, 5);
+    q.bottomLeftCorner<1, 3>() = reg_cov_.block<1, 3>(5, 0);
+    q(3, 3) = reg_cov_(5, 5);
+    filter_.AddDrift(q, sensor_odom);
+  }
+}
+
+std::optional<Eigen::Vector3d> Odometry::GnssOnlyPosition(double t_prev, double t_end) const {
+  const AcceptedFix* fix = nullptr;
+  if (!alignment_.has_yaw()) return std::nullopt;
+  for (const AcceptedFix& f : fixes_) {
+    if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))
+      fix = &f;
+  }
+  if (fix == nullptr) return std::nullopt;
+  const NavState at_fix = trajectory_.At(fix->t_s);
+  const Eigen::Vector3d g = GnssBodyInWorld(*fix, at_fix.q_world_body);
+  // Carried to the sweep end by the IMU trajectory.
+  return g + (trajectory_.At(t_end).p_world_body - at_fix.p_world_body);
+}
+
+void Odometry::ProcessGnssOnly(double t_prev, double t_end, Clock::time_point t0, ScanRecord* rec) {
+  // Mode gnss: the IMU trajectory (Eq. 6) and, where a fix passed the checks, the observer of
+  // Eq. (13) with the GNSS position and the propagated attitude (only the translation branch
+  // moves: the IMU-propagated GNSS positions).
+  BuildImuTrajectory(observer_.nav, t_end, &trajectory_);
+  const NavState prior_end = trajectory_.At(t_end);
+  const std::optional<Eigen::Vector3d> g = GnssOnlyPosition(t_prev, t_end);
+  observer_.nav = prior_end;
+  if (g) {
+    Eigen::Isometry3d T_meas = prior_end.T_world_body();
+    T_meas.translation() = *g;
+    ObserverUpdate(gains_, T_meas, t_end - t_prev, &observer_);
+    rec->gnss_used = true;
+    rec->gnss_weight = 1.0;
+    ++gnss_counts_.used;
+  }
+  AddAlignmentPairs(Eigen::Isometry3d::Identity(), t_prev, t_end);
+  while (!fixes_.empty() && fixes_.front().t_s < t_end - 1.0) fixes_.pop_front();
+  PublishScan(t_end, false, t0, Clock::now(), rec);
 }
 
 std::vector<Eigen::Vector3d> Odometry::DeskewedScan() const {

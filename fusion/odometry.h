@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -29,6 +30,7 @@
 #include "fusion/config.h"
 #include "fusion/extrinsics.h"
 #include "fusion/gnss.h"
+#include "fusion/gnss_filter.h"
 #include "fusion/ground.h"
 #include "fusion/imu.h"
 #include "fusion/keyframes.h"
@@ -98,6 +100,16 @@ struct ScanRecord {
   bool gnss_used = false;     // a fix entered prior (kappa) and observer input
   double gnss_weight = 0.0;   // its weight in the observer input
   bool rho_fallback = false;  // sec. 2.5: GNSS translation replaced the registration's
+  // gnss_fusion: filter (fusion/gnss_filter.h): fixes of this sweep the filter used / rejected,
+  // the last one's normalised innovation squared.
+  int gnss_filter_accepted = 0;
+  int gnss_filter_rejected = 0;
+  double gnss_nis = 0.0;
+  // Registration covariance (fusion/registration.h) about the sensor: the largest and smallest
+  // translation 1-sigma and the yaw 1-sigma; 0 without a registration.
+  double reg_sigma_max_m = 0.0;
+  double reg_sigma_min_m = 0.0;
+  double reg_sigma_yaw_deg = 0.0;
   bool keyframe_added = false;
   std::uint32_t faults = 0;  // FaultBits
   // Memory after the scan: the local map S (bounded: far voxels are removed) and the keyframe
@@ -134,8 +146,13 @@ struct GnssCounters {
   int rejected_few_satellites = 0;
   int rejected_health = 0;
   int rejected_not_aligned = 0;  // before initialisation / before T_W_G's origin
-  int used = 0;                  // entered the prior and the observer
+  int used = 0;                  // entered the estimate (prior and observer, or the filter)
   int rho_fallbacks = 0;
+  int rejected_innovation = 0;    // gnss_filter.h: innovation chi^2
+  int rejected_displacement = 0;  // gnss_filter.h: displacement chi^2
+  int realignments = 0;           // gnss_filter.h: re-alignments after a long rejection
+  double drift_scale_max = 1.0;   // gnss_filter.h: largest adaptive scale of the drift noise
+  double latency_s = 0.0;         // gnss_filter.h: the estimated fix latency (last)
 };
 
 class Odometry {
@@ -160,6 +177,8 @@ class Odometry {
   const VoxelMap& LocalMap() const { return map_; }
   const FaultCounters& Faults() const { return faults_; }
   const GnssCounters& GnssCounts() const { return gnss_counts_; }
+  // The GNSS filter of gnss_fusion: filter (fusion/gnss_filter.h): state, adaptive factors.
+  const GnssFilter& GnssFilterState() const { return filter_; }
   const Config& config() const { return config_; }
 
  private:
@@ -171,7 +190,44 @@ class Odometry {
   };
 
   bool UsesImu() const { return config_.mode != Mode::kLo; }
-  bool UsesGnss() const { return config_.mode == Mode::kGlio; }
+  bool UsesGnss() const { return config_.mode == Mode::kGlio || config_.mode == Mode::kGnss; }
+  bool UsesLidar() const { return config_.mode != Mode::kGnss; }
+  // glio with gnss_fusion: filter: GNSS corrects the output frame only (fusion/gnss_filter.h).
+  bool FiltersGnss() const {
+    return config_.mode == Mode::kGlio && config_.gnss_fusion == GnssFusion::kFilter;
+  }
+  // The odometry frame O -> W: the filter's drift correction (identity otherwise).
+  Eigen::Isometry3d OutputCorrection() const;
+  // ENU -> W as currently estimated.
+  Eigen::Isometry3d WorldFromEnu() const;
+  // gnss_fusion: filter, after registration: drift at a keyframe and the sweep's fixes.
+  // `drifted`: a keyframe was added or the sweep did not register (drift from reg_cov_ about
+  // `sensor_odom`).
+  void UpdateGnssFilter(const Eigen::Isometry3d& correction,
+                        double t_prev,
+                        double t_end,
+                        bool drifted,
+                        const Eigen::Vector3d& sensor_odom,
+                        ScanRecord* rec);
+  // reg_cov_ from a registration covariance about the sensor, floored; the record's registration
+  // sigmas (if given).
+  void StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov, ScanRecord* rec);
+  // Mode gnss: a sweep without LiDAR processing.
+  void ProcessGnssOnly(double t_prev,
+                       double t_end,
+                       std::chrono::steady_clock::time_point t0,
+                       ScanRecord* rec);
+  // State, pose and record of a processed sweep (`t0`: its start, `t4`: end of registration).
+  void PublishScan(double t_end,
+                   bool registered,
+                   std::chrono::steady_clock::time_point t0,
+                   std::chrono::steady_clock::time_point t4,
+                   ScanRecord* rec);
+  // Mode gnss: the observer input from the sweep's last fix (nullopt: none).
+  std::optional<Eigen::Vector3d> GnssOnlyPosition(double t_prev, double t_end) const;
+  // Adds this sweep's fixes to the T_W_G alignment (tracks of the odometry or, in mode gnss,
+  // the dead-reckoned heading track).
+  void AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end);
   void FinishCalibration(double t_s);
   void PropagateLive(const ImuSample& s);
   // `t_end_s`: ScanEnd(c), computed once by AddScan.
@@ -225,6 +281,14 @@ class Odometry {
   Eigen::Vector3d first_fix_enu_ = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> prev_gnss_body_world_;  // at the previous scan end (precise fix)
   std::optional<Eigen::Vector3d> prev_meas_position_;
+  GnssFilter filter_;
+  Eigen::Isometry3d filter_T_world_enu0_ = Eigen::Isometry3d::Identity();  // T_W_G at its start
+  // Registration covariance of the last sweep about the sensor (t, theta); translation floored.
+  Eigen::Matrix<double, 6, 6> reg_cov_ = Eigen::Matrix<double, 6, 6>::Identity();
+  // Mode gnss: the heading-dead-reckoned antenna track for the T_W_G yaw (no odometry track).
+  bool dr_started_ = false;
+  Eigen::Vector3d dr_prev_enu_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dr_world_ = Eigen::Vector3d::Zero();
   int scan_gnss_accepted_ = 0;
   int scan_gnss_rejected_ = 0;
   GnssReject scan_gnss_reject_ = GnssReject::kNone;

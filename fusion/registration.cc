@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -108,8 +109,7 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
     auto run = [&](std::size_t b) {
       const std::size_t begin = b * kBlockPoints;
       const std::size_t end = std::min(source_world.size(), begin + kBlockPoints);
-      AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel,
-                      &blocks[b]);
+      AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel, &blocks[b]);
     };
     if (config.parallel && num_blocks > 1) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
@@ -154,6 +154,116 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
   }
   result.ok = true;
   return result;
+}
+
+namespace {
+
+struct Information {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  double chi2 = 0.0;
+  int dof = 0;  // constrained directions summed over the correspondences
+};
+
+// Generalized-ICP's plane model (Segal et al. 2009: eigenvalues (1, 1, eps)), extended to lines:
+// a voxel whose smallest spread is under a tenth of its largest is a surface or a line, its
+// extended directions get a variance of 1 m^2 (no information along the surface or the line)
+// and its thin ones their spread plus eps; a voxel spread about evenly (foliage) keeps its
+// covariance plus eps. Returns the information matrix; `dof` counts the thin directions.
+Eigen::Matrix3d VoxelInformation(const Eigen::Matrix3d& cov, double eps_m2, int* dof) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);  // ascending
+  Eigen::Vector3d inv;
+  *dof = 0;
+  const bool anisotropic = l(0) < 0.1 * l(2);
+  for (int k = 0; k < 3; ++k) {
+    if (anisotropic && l(k) >= 0.1 * l(2)) {
+      inv(k) = 1.0;
+    } else {
+      inv(k) = 1.0 / (l(k) + eps_m2);
+      ++*dof;
+    }
+  }
+  return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
+
+void AccumulateInformation(const std::vector<Eigen::Vector3f>& source_world,
+                           std::size_t begin,
+                           std::size_t end,
+                           const VoxelMap& map,
+                           const Eigen::Matrix3f& R,
+                           const Eigen::Vector3f& t,
+                           float tau,
+                           double kernel,
+                           const Eigen::Vector3d& center,
+                           double eps_m2,
+                           Information* out) {
+  Information info;
+  for (std::size_t i = begin; i < end; ++i) {
+    const Eigen::Vector3f p = R * source_world[i] + t;
+    Eigen::Vector3f q;
+    float d2 = 0.0f;
+    if (!map.Nearest(p, tau, &q, &d2)) continue;
+    Eigen::Vector3d mean;
+    Eigen::Matrix3d cov;
+    if (!map.VoxelStatistics(q, 3, &mean, &cov)) {
+      mean = q.cast<double>();
+      cov.setZero();
+    }
+    int dof = 0;
+    const Eigen::Matrix3d omega = VoxelInformation(cov, eps_m2, &dof);
+    const Eigen::Vector3d pd = p.cast<double>();
+    const Eigen::Vector3d r = pd - mean;
+    const double w = GemanMcClureWeight(static_cast<double>(d2), kernel);
+    const Eigen::Vector3d lever = pd - center;
+    Eigen::Matrix<double, 3, 6> J;
+    J.leftCols<3>().setIdentity();
+    J.rightCols<3>() << 0.0, lever.z(), -lever.y(), -lever.z(), 0.0, lever.x(), lever.y(),
+        -lever.x(), 0.0;
+    info.H.noalias() += w * J.transpose() * omega * J;
+    info.chi2 += w * r.dot(omega * r);
+    info.dof += dof;
+  }
+  *out = info;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vector3f>& source_world,
+                                                   const VoxelMap& map,
+                                                   const Eigen::Isometry3d& T_correction,
+                                                   double tau_m,
+                                                   const Eigen::Vector3d& center,
+                                                   double eps_m2,
+                                                   bool parallel) {
+  const Eigen::Matrix3f R = T_correction.linear().cast<float>();
+  const Eigen::Vector3f t = T_correction.translation().cast<float>();
+  const std::size_t num_blocks = (source_world.size() + kBlockPoints - 1) / kBlockPoints;
+  std::vector<Information> blocks(num_blocks);
+  auto run = [&](std::size_t b) {
+    const std::size_t begin = b * kBlockPoints;
+    const std::size_t end = std::min(source_world.size(), begin + kBlockPoints);
+    AccumulateInformation(source_world, begin, end, map, R, t, static_cast<float>(tau_m),
+                          tau_m / 3.0, center, eps_m2, &blocks[b]);
+  };
+  if (parallel && num_blocks > 1) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t b = range.begin(); b != range.end(); ++b) run(b);
+                      });
+  } else {
+    for (std::size_t b = 0; b < num_blocks; ++b) run(b);
+  }
+  Information total;
+  for (const Information& b : blocks) {
+    total.H += b.H;
+    total.chi2 += b.chi2;
+    total.dof += b.dof;
+  }
+  // Unconstrained directions keep a bounded variance: the same relative damping as the solve.
+  total.H.diagonal().array() += 1e-9 * total.H.trace() / 6.0 + 1e-12;
+  const double s2 = total.dof > 6 ? total.chi2 / (total.dof - 6.0) : 1.0;
+  return s2 * total.H.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
 }
 
 double PointDisplacementBound(const Eigen::Isometry3d& T, double max_range_m) {

@@ -39,6 +39,27 @@ struct IcpResult {
   bool ok = false;  // enough correspondences
 };
 
+// Covariance of a registration (beyond the paper), for the GNSS fusion (fusion/gnss_filter.h).
+// The normal matrix of point-to-point ICP cannot give it: its translation block is sum w I, the
+// same in every direction whatever the scene, because a point-to-point residual ignores that a
+// point may slide along its surface. So each correspondence is weighted by the shape of the
+// map around it, the Generalized-ICP form (Segal, Haehnel & Thrun, RSS 2009): information
+// J^T Omega J with Omega from C_v, the covariance of the points of the matched voxel (flat for
+// ground and walls, a line for a trunk or a wire, a ball for foliage; registration.cc,
+// VoxelInformation), r = p - mu_v, and the residual scale sum w r^T Omega r / (d - 6) over the
+// d constrained directions:
+//   Cov = s^2 (sum w J^T Omega J)^-1,  J = [I, -[p]x],  order (t, theta), rotation about `center`.
+// A corridor of smooth walls gives a large variance along it and a small one across it.
+// `eps_m2` regularises perfectly flat voxels; `T_correction` is the ICP result (applied to
+// `source_world`), the kernel and tau are the ICP's.
+Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vector3f>& source_world,
+                                                   const VoxelMap& map,
+                                                   const Eigen::Isometry3d& T_correction,
+                                                   double tau_m,
+                                                   const Eigen::Vector3d& center,
+                                                   double eps_m2,
+                                                   bool parallel);
+
 // Eq. (9)-(10): Delta T = argmin sum rho(||Delta T p_i - s_j||) over C = {||p_i - s_j|| < tau},
 // Gauss-Newton with a Geman-McClure kernel of scale tau / 3 (KISS-ICP) on the left-perturbed
 // SE(3) increment. `source_world` is the deskewed scan already in W (the prior); the result

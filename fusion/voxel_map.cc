@@ -168,6 +168,28 @@ void VoxelMap::RemoveFar(const Eigen::Vector3f& origin, float max_distance_m) {
   Rehash(std::max(capacity, std::min(table_.size(), 4 * capacity)));
 }
 
+bool VoxelMap::VoxelStatistics(const Eigen::Vector3f& p,
+                               int min_points,
+                               Eigen::Vector3d* mean,
+                               Eigen::Matrix3d* covariance) const {
+  const int idx = FindVoxel(PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z())));
+  if (idx < 0) return false;
+  const std::size_t v = static_cast<std::size_t>(idx);
+  const int n = counts_[v];
+  if (n < std::max(1, min_points)) return false;
+  const float* block = &points_[v * static_cast<std::size_t>(max_points_) * 3];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d q(block[3 * k], block[3 * k + 1], block[3 * k + 2]);
+    sum += q;
+    outer.noalias() += q * q.transpose();
+  }
+  *mean = sum / n;
+  *covariance = outer / n - *mean * mean->transpose();
+  return true;
+}
+
 bool VoxelMap::Nearest(const Eigen::Vector3f& q,
                        float max_distance_m,
                        Eigen::Vector3f* nearest,

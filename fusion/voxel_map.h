@@ -81,6 +81,13 @@ class VoxelMap {
                Eigen::Vector3f* nearest,
                float* distance_sq_m2) const;
 
+  // Mean and covariance of the points of the voxel holding `p` (a map point, e.g. a Nearest
+  // result); false if that voxel has fewer than `min_points`.
+  bool VoxelStatistics(const Eigen::Vector3f& p,
+                       int min_points,
+                       Eigen::Vector3d* mean,
+                       Eigen::Matrix3d* covariance) const;
+
   std::size_t NumVoxels() const { return keys_.size(); }
   std::size_t NumPoints() const;
   std::vector<Eigen::Vector3f> Points() const;

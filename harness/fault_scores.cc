@@ -67,9 +67,9 @@ std::string DetectorOf(const FaultConfig& f) {
 
 bool ModeReads(const FaultConfig& f, fusion::Mode mode) {
   const FaultSensor sensor = AffectedSensor(f);
-  if (sensor == FaultSensor::kGnss) return mode == fusion::Mode::kGlio;
+  if (sensor == FaultSensor::kGnss) return fusion::UsesGnss(mode);
   if (sensor == FaultSensor::kImu) return mode != fusion::Mode::kLo;
-  return true;
+  return fusion::UsesLidar(mode);
 }
 
 FaultTally::FaultTally(const std::vector<FaultConfig>& faults, fusion::Mode mode)
@@ -121,6 +121,7 @@ void AddInjectionReport(const std::vector<InjectedFault>& injected,
   fusion::Mode m = fusion::Mode::kGlio;
   if (mode == "lio") m = fusion::Mode::kLio;
   if (mode == "lo") m = fusion::Mode::kLo;
+  if (mode == "gnss") m = fusion::Mode::kGnss;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   int total_injected = 0, total_detected = 0;
   for (std::size_t i = 0; i < injected.size(); ++i) {

@@ -60,7 +60,8 @@ fusion::Mode ParseMode(const std::string& name) {
   if (name == "glio") return fusion::Mode::kGlio;
   if (name == "lio") return fusion::Mode::kLio;
   if (name == "lo") return fusion::Mode::kLo;
-  throw InputError(fmt::format("unknown fusion mode '{}' (expected glio, lio or lo)", name));
+  if (name == "gnss") return fusion::Mode::kGnss;
+  throw InputError(fmt::format("unknown fusion mode '{}' (expected glio, lio, lo or gnss)", name));
 }
 
 sim::SimSetup MakeSimSetup(const Scenario& scenario) {
@@ -160,7 +161,7 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
         epoch.status = fix->status;
         epoch.clear_sats = fix->num_sats;
         const int accepted = c.odometry->GnssCounts().accepted;
-        if (c.odometry->config().mode == fusion::Mode::kGlio) {
+        if (fusion::UsesGnss(c.odometry->config().mode)) {
           epoch.accepted = accepted > c.gnss_accepted_before;
         }
         c.gnss_accepted_before = accepted;

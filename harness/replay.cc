@@ -123,7 +123,7 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
       epoch.status = fix->status;
       epoch.clear_sats = fix->num_sats;
       const int accepted = odometry->GnssCounts().accepted;
-      if (config.mode == fusion::Mode::kGlio) epoch.accepted = accepted > accepted_before;
+      if (fusion::UsesGnss(config.mode)) epoch.accepted = accepted > accepted_before;
       accepted_before = accepted;
       result.gnss.push_back(epoch);
     } else {
@@ -347,10 +347,13 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   // Replay-only files first, then the run folder (report.json last marks a finished run).
   {
     std::ofstream csv(out_dir + "/scans.csv");
-    csv << "t_start_s,total_ms,points_in,correspondences,faults\n";
+    csv << "t_start_s,total_ms,points_in,correspondences,faults,gnss_used,gnss_filter_accepted,"
+           "gnss_filter_rejected,gnss_nis,reg_sigma_min_m,reg_sigma_max_m,reg_sigma_yaw_deg\n";
     for (const auto& r : result.records) {
-      csv << fmt::format("{:.9f},{:.3f},{},{},{}\n", r.t_start_s, r.times.total_ms, r.points_in,
-                         r.correspondences, r.faults);
+      csv << fmt::format("{:.9f},{:.3f},{},{},{},{:d},{},{},{:.3f},{:.6f},{:.6f},{:.6f}\n",
+                         r.t_start_s, r.times.total_ms, r.points_in, r.correspondences, r.faults,
+                         r.gnss_used, r.gnss_filter_accepted, r.gnss_filter_rejected, r.gnss_nis,
+                         r.reg_sigma_min_m, r.reg_sigma_max_m, r.reg_sigma_yaw_deg);
     }
     if (!csv) throw std::runtime_error(fmt::format("{}/scans.csv: write failed", out_dir));
   }

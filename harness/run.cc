@@ -67,6 +67,13 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   report->memory = MemoryFromRecords(records);
   report->gnss.accepted = gnss.accepted;
   report->gnss.rejected = gnss.received - gnss.accepted;
+  // The GNSS filter's own rejections (fusion/gnss_filter.h), of fixes that passed the checks
+  // above, and its re-alignments.
+  report->faults["gnss_rejected_innovation"] = gnss.rejected_innovation;
+  report->faults["gnss_rejected_displacement"] = gnss.rejected_displacement;
+  report->faults["gnss_realignments"] = gnss.realignments;
+  report->faults["gnss_drift_scale_max"] = gnss.drift_scale_max;
+  report->faults["gnss_latency_s"] = gnss.latency_s;
 }
 
 nlohmann::ordered_json CheckExpect(const std::string& mode,

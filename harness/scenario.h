@@ -26,11 +26,13 @@ struct ExpectByMode {
   Expect glio;
   Expect lio;
   Expect lo;
+  Expect gnss;
 
-  // The thresholds of `mode` ("glio" | "lio" | "lo"; anything else gets glio's).
+  // The thresholds of `mode` ("glio" | "lio" | "lo" | "gnss"; anything else gets glio's).
   const Expect& For(const std::string& mode) const {
     if (mode == "lio") return lio;
     if (mode == "lo") return lo;
+    if (mode == "gnss") return gnss;
     return glio;
   }
 };
@@ -82,11 +84,12 @@ void VisitFields(Scenario& s, V& v) {
   v.Section("wind", [&] { VisitFields(s.wind, v); });
   v.Section("fusion", [&] { VisitFields(s.fusion, v); });
   v.List("faults", &s.faults, [&](FaultConfig& f) { VisitFields(f, v); });
-  v.Section("run", [&] { v.ChoiceList("modes", &s.modes, {"glio", "lio", "lo"}); });
+  v.Section("run", [&] { v.ChoiceList("modes", &s.modes, {"glio", "lio", "lo", "gnss"}); });
   v.Section("expect", [&] {
     v.Section("glio", [&] { VisitFields(s.expect.glio, v); });
     v.Section("lio", [&] { VisitFields(s.expect.lio, v); });
     v.Section("lo", [&] { VisitFields(s.expect.lo, v); });
+    v.Section("gnss", [&] { VisitFields(s.expect.gnss, v); });
   });
 }
 

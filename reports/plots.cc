@@ -81,6 +81,7 @@ Color ModeColor(const std::string& mode, int order) {
   if (mode == "glio") return Color{31, 120, 181, 255};
   if (mode == "lio") return Color{255, 127, 14, 255};
   if (mode == "lo") return Color{148, 102, 189, 255};
+  if (mode == "gnss") return Color{127, 127, 127, 255};
   const Color others[] = {palette::kGreen, palette::kSkyBlue, palette::kVermillion};
   return others[static_cast<std::size_t>(std::abs(order)) % 3];
 }

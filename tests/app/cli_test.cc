@@ -116,7 +116,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"bad_choice", "lidar:\n  preset: vlp32\n", "",
                  "bad.yaml:2: lidar.preset: expected one of rs_ruby_plus_128|vlp16"},
         BadInput{"bad_mode_in_list", "run:\n  modes: [glio, kiss]\n", "",
-                 "run.modes.1: expected one of glio|lio|lo, got 'kiss'"},
+                 "run.modes.1: expected one of glio|lio|lo|gnss, got 'kiss'"},
         BadInput{"section_not_a_map", "world: 3\n", "", "bad.yaml:1: world: expected a map"},
         BadInput{"list_not_a_list", "gnss:\n  outages: 5\n", "",
                  "bad.yaml:2: gnss.outages: expected a list"},

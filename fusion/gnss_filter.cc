@@ -1,0 +1,226 @@
+// Error-aware GNSS fusion: drift, alignment, bias and latency in one Kalman filter
+// (fusion/gnss_filter.h explains the model and its references).
+#include "fusion/gnss_filter.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace fusion {
+namespace {
+
+// Index of each block of the state.
+constexpr int kTg = 0;
+constexpr int kPsiG = 3;
+constexpr int kTc = 4;
+constexpr int kPsiC = 7;
+constexpr int kB = 8;
+constexpr int kL = 11;
+
+Eigen::Matrix3d Yaw(double psi) {
+  return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
+}
+
+// d(R(psi) p)/d psi = S R(psi) p with S the generator of a rotation about z.
+Eigen::Vector3d YawDerivative(const Eigen::Vector3d& rotated) {
+  return {-rotated.y(), rotated.x(), 0.0};
+}
+
+// Vertical error of a GNSS solution, relative to its horizontal one. Assumption: 2 (the
+// vertical dilution of precision of an elevation-masked sky is about twice the horizontal one,
+// Groves 2013 sec. 9.4.3; the simulator's receiver model uses the same ratio).
+constexpr double kVerticalRatio = 2.0;
+
+Eigen::Matrix3d AxisVariance(double sigma_h_m) {
+  const double h = sigma_h_m * sigma_h_m;
+  return Eigen::Vector3d(h, h, kVerticalRatio * kVerticalRatio * h).asDiagonal();
+}
+
+}  // namespace
+
+const char* ToString(GnssDecision d) {
+  switch (d) {
+    case GnssDecision::kAccepted:
+      return "accepted";
+    case GnssDecision::kRejectedInnovation:
+      return "innovation_chi2";
+    case GnssDecision::kRejectedDisplacement:
+      return "displacement_chi2";
+  }
+  return "accepted";
+}
+
+GnssFilter::GnssFilter(const GnssFilterConfig& config) : config_(config) {}
+
+void GnssFilter::Initialize(double t_s) {
+  x_.setZero();
+  P_.setZero();
+  alignment_prior_ = AxisVariance(config_.alignment_sigma_m);
+  P_.block<3, 3>(kTg, kTg) = alignment_prior_;
+  P_(kPsiG, kPsiG) = config_.alignment_sigma_rad * config_.alignment_sigma_rad;
+  P_(kL, kL) = config_.latency_sigma_s * config_.latency_sigma_s;
+  t_s_ = t_s;
+  status_ = GnssStatus::kNone;
+  have_previous_ = false;
+  initialized_ = true;
+}
+
+void GnssFilter::AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3d& p_odom) {
+  if (!initialized_) return;
+  // A drift (dt, dpsi) about the output position q = R(psi_c) p + t_c: t_c' = t_c + R(psi_c) dt -
+  // dpsi S R(psi_c) p, psi_c' = psi_c + dpsi.
+  const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
+  Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+  G.topLeftCorner<3, 3>() = Rc;
+  G.block<3, 1>(0, 3) = -YawDerivative(Rc * p_odom);
+  G(3, 3) = 1.0;
+  P_.block<4, 4>(kTc, kTc) += drift_scale_ * (G * cov_local * G.transpose());
+}
+
+void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
+  const int s = static_cast<int>(status);
+  const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(sigma_m);
+  if (status != status_) {
+    // A new solution type: its bias is a new process.
+    x_.segment<3>(kB).setZero();
+    P_.block<3, kN>(kB, 0).setZero();
+    P_.block<kN, 3>(0, kB).setZero();
+    P_.block<3, 3>(kB, kB) = stationary;
+    status_ = status;
+    have_previous_ = false;
+    mean_innovation_.setZero();
+  } else {
+    const double dt = std::max(0.0, t_s - t_s_);
+    const double phi = std::exp(-dt / config_.bias_tau_s[static_cast<std::size_t>(s)]);
+    x_.segment<3>(kB) *= phi;
+    P_.block<3, kN>(kB, 0) *= phi;
+    P_.block<kN, 3>(0, kB) *= phi;
+    P_.block<3, 3>(kB, kB) += (1.0 - phi * phi) * stationary;
+  }
+  t_s_ = t_s;
+}
+
+Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
+                                    const Eigen::Vector3d& v,
+                                    Eigen::Matrix<double, 3, kN>* H) const {
+  const Eigen::Matrix3d Rg = Yaw(x_(kPsiG));
+  const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
+  const Eigen::Vector3d q = Rc * p + x_.segment<3>(kTc);
+  const Eigen::Vector3d v_w = Rg * Rc * v;
+  H->setZero();
+  H->block<3, 3>(0, kTg).setIdentity();
+  H->col(kPsiG) = YawDerivative(Rg * q);
+  H->block<3, 3>(0, kTc) = Rg;
+  H->col(kPsiC) = Rg * YawDerivative(Rc * p);
+  H->block<3, 3>(0, kB).setIdentity();
+  H->col(kL) = -v_w;
+  return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(kB) - v_w * x_(kL);
+}
+
+void GnssFilter::AdaptDrift(const Eigen::Vector3d& y, const Eigen::Matrix3d& S) {
+  const int n = std::max(1, config_.adaptive_window);
+  mean_innovation_ += (y - mean_innovation_) / n;
+  const double t = (2.0 * n - 1.0) * mean_innovation_.dot(S.ldlt().solve(mean_innovation_));
+  if (!std::isfinite(t)) return;
+  if (t > config_.gate_chi2) {
+    drift_scale_ = std::min(config_.drift_scale_max, 1.05 * drift_scale_);
+  } else if (t < 3.0) {
+    drift_scale_ = std::max(1.0, 0.995 * drift_scale_);
+  }
+}
+
+void GnssFilter::Adapt(GnssStatus status, double nis) {
+  const auto s = static_cast<std::size_t>(status);
+  // Per-DoF NIS of the white part; a rejected fix counts at most at the gate.
+  const double per_dof = std::min(nis, config_.gate_chi2) / 3.0;
+  const double alpha = 1.0 / std::max(1, config_.adaptive_window);
+  nis_mean_[s] += alpha * (per_dof - nis_mean_[s]);
+  inflation_[s] = std::clamp(nis_mean_[s], 1.0, config_.adaptive_max);
+}
+
+GnssDecision GnssFilter::Update(double t_s,
+                                const Eigen::Vector3d& z,
+                                const Eigen::Vector3d& p_odom,
+                                const Eigen::Vector3d& v_world,
+                                GnssStatus status,
+                                double sigma_m,
+                                const Eigen::Matrix3d& reg_cov) {
+  PropagateBias(t_s, status, sigma_m);
+  const auto s = static_cast<std::size_t>(status);
+  const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
+  const Eigen::Matrix3d white = inflation_[s] * (white_raw - reg_cov) + reg_cov;
+  Eigen::Matrix<double, 3, kN> H;
+  const Eigen::Vector3d y = z - Predict(p_odom, v_world, &H);
+  const Eigen::Matrix3d HPHt = H * P_ * H.transpose();
+  const Eigen::Matrix3d S = HPHt + white;
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
+  last_nis_ = y.dot(S_ldlt.solve(y));
+  // The adaptive factor learns from the NIS without its own inflation.
+  Adapt(status, y.dot((HPHt + white_raw).ldlt().solve(y)));
+  if (!std::isfinite(last_nis_) || last_nis_ > config_.gate_chi2) {
+    if (!rejecting_) {
+      rejecting_ = true;
+      reject_start_s_ = t_s;
+    } else if (t_s - reject_start_s_ > config_.realign_s && y.allFinite()) {
+      Realign(y);
+    }
+    return GnssDecision::kRejectedInnovation;
+  }
+  rejecting_ = false;
+  AdaptDrift(y, S);
+
+  // Displacement test against the previous accepted fix of this status: the fix's displacement
+  // against the odometry's, both carried into the GNSS-aligned frame by the current state.
+  const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * Yaw(x_(kPsiC));
+  if (have_previous_ && t_s - prev_t_s_ <= config_.displacement_window_s) {
+    const double phi = std::exp(-(t_s - prev_t_s_) / config_.bias_tau_s[s]);
+    const Eigen::Matrix3d bias_change =
+        2.0 * (1.0 - phi) * config_.bias_fraction * AxisVariance(sigma_m);
+    const Eigen::Matrix3d D = white + Eigen::Matrix3d::Identity() * prev_white_var_ + bias_change;
+    const Eigen::Vector3d d = (z - prev_z_) - M * (p_odom - prev_p_odom_);
+    const double chi2 = d.dot(D.ldlt().solve(d));
+    if (!std::isfinite(chi2) || chi2 > config_.gate_chi2)
+      return GnssDecision::kRejectedDisplacement;
+  }
+
+  // Kalman update (Joseph form).
+  const Eigen::Matrix<double, kN, 3> K =
+      P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
+  x_ += K * y;
+  const Mat I_KH = Mat::Identity() - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + K * white * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+
+  have_previous_ = true;
+  prev_t_s_ = t_s;
+  prev_z_ = z;
+  prev_p_odom_ = p_odom;
+  prev_white_var_ = white.diagonal().maxCoeff();
+  return GnssDecision::kAccepted;
+}
+
+void GnssFilter::Realign(const Eigen::Vector3d& y) {
+  P_.block<3, kN>(kTg, 0).setZero();
+  P_.block<kN, 3>(0, kTg).setZero();
+  P_.block<3, 3>(kTg, kTg) = alignment_prior_;
+  P_.block<3, 3>(kTc, kTc) += y.squaredNorm() * Eigen::Matrix3d::Identity();
+  rejecting_ = false;
+  have_previous_ = false;
+  ++realignments_;
+}
+
+Eigen::Isometry3d GnssFilter::Correction() const {
+  Eigen::Isometry3d C = Eigen::Isometry3d::Identity();
+  C.linear() = Yaw(x_(kPsiC));
+  C.translation() = x_.segment<3>(kTc);
+  return C;
+}
+
+Eigen::Isometry3d GnssFilter::AlignmentCorrection() const {
+  Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
+  A.linear() = Yaw(x_(kPsiG));
+  A.translation() = x_.segment<3>(kTg);
+  return A.inverse();
+}
+
+}  // namespace fusion

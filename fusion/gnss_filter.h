@@ -1,0 +1,144 @@
+// Error-aware GNSS fusion of the GLIO core (beyond the paper; the paper's direct weighting is kept
+// as `fusion.gnss_fusion: paper`).
+//
+// Why. The paper fuses each fix as an independent measurement (Eq. 7 prior and the observer
+// input). Under canopy a float or single solution is off by a bias that changes over tens of
+// seconds (float ambiguities converge slowly, multipath changes with the geometry: Groves,
+// Principles of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed. 2013,
+// sec. 9.3-9.4 and 10.4), so ten fixes a second are not ten pieces of evidence: fused as
+// independent, the estimate follows the bias and GNSS makes LiDAR-inertial odometry worse.
+//
+// What. LiDAR-inertial odometry runs in its own frame O exactly as mode lio (registration,
+// observer, maps). The published pose is T_W = C T_O, where C = (yaw psi_c, translation t_c) is the
+// estimated odometry drift; C starts at the identity and its covariance grows only when drift can
+// arise: at each keyframe, by the registration covariance of that keyframe (fusion/registration.h),
+// so a direction the orchard does not constrain (along a row of identical trees) drifts, and is
+// corrected, faster than a direction it constrains. This is the map -> odom split of ROS REP 105
+// (a continuous odometry frame, a globally corrected one). A Kalman filter estimates C together
+// with
+//   - a correction (psi_g, t_g) of T_W_G, the ENU -> world alignment: constant, uncertain by the
+//     first fixes' errors (fusion/gnss.h gives its initial value);
+//   - the receiver's bias b: first-order Gauss-Markov per axis, correlation time and stationary
+//     deviation per solution status (reset when the status changes: a float bias does not carry
+//     into a fixed solution);
+//   - the fix latency L (constant): the fix is where the antenna was L seconds earlier, z shifted
+//     by -v L; observable from speed changes and turns.
+// Measurement (antenna, W through the initial alignment): z = R(psi_g) q + t_g + b - v L + n,
+// q = R(psi_c) p_O + t_c, n white with the fix's white variance times an adaptive factor.
+// Fault detection: the innovation chi^2 test against the prediction (3 DoF, 99.9 %), and the
+// displacement test (the sec. 2.5 rho check, generalised): the fix's displacement over the last
+// second against the odometry's, chi^2 against their white noise and the bias change. Rejected
+// fixes are counted with their reason.
+// Re-alignment: fixes rejected without a break for `realign_s` mean that the prediction, not the
+// receiver, is wrong: the odometry drifted more than its covariance said, or a wrong fix was
+// once accepted into T_W_G. The T_W_G correction returns to its prior and the drift covariance
+// grows by the innovation, and the next fixes decide between them.
+// Adaptive noise (innovation-based adaptive estimation, Mohamed & Schwarz, J. Geodesy 73:193,
+// 1999), over the last `adaptive_window` fixes:
+//   - per status, the mean normalised innovation squared inflates the white variance when it
+//     exceeds 1, and relaxes back;
+//   - the mean innovation itself: the innovations of a consistent filter are white, so their
+//     running mean over N fixes has about S / (2N - 1) as covariance. A mean beyond the chi^2 gate
+//     is an error the model calls impossible, slow and not explained by the bias: the odometry
+//     drifts faster than its registration covariance says (the covariance of ICP is known to be
+//     optimistic: Brossard et al., ICRA 2020). The drift noise is then scaled up (x1.05 per fix,
+//     at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+#include "fusion/types.h"
+
+namespace fusion {
+
+struct GnssFilterConfig {
+  // Per status (index GnssStatus: single 1, float 2, fixed 3): correlation time of the bias, s.
+  std::array<double, 4> bias_tau_s{1.0, 60.0, 20.0, 5.0};
+  // Fraction of a fix's variance that is the slowly varying bias (the rest is white).
+  double bias_fraction = 0.9;
+  double latency_sigma_s = 0.1;      // prior 1-sigma of the fix latency
+  double alignment_sigma_m = 1.0;    // prior 1-sigma of the T_W_G translation correction
+  double alignment_sigma_rad = 0.1;  // prior 1-sigma of its yaw correction
+  double gate_chi2 = 16.27;          // chi^2(3 DoF) at 99.9 %
+  double displacement_window_s = 1.0;
+  int adaptive_window = 50;
+  double realign_s = 60.0;
+  double drift_scale_max = 1e4;
+  double adaptive_max = 100.0;  // largest inflation of the white variance
+};
+
+enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
+const char* ToString(GnssDecision d);
+
+class GnssFilter {
+ public:
+  static constexpr int kN = 12;  // t_g(3) psi_g t_c(3) psi_c b(3) L
+  using Vec = Eigen::Matrix<double, kN, 1>;
+  using Mat = Eigen::Matrix<double, kN, kN>;
+
+  explicit GnssFilter(const GnssFilterConfig& config = {});
+  bool initialized() const { return initialized_; }
+  // Starts the filter (the first fix after T_W_G's yaw is known).
+  void Initialize(double t_s);
+  // Drift of the odometry at a keyframe: `cov_local` is the covariance of (t, yaw) of the
+  // keyframe's registration with the rotation about the sensor at `p_odom` (the odometry frame).
+  void AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3d& p_odom);
+  // One fix: z the antenna in W through the initial alignment, p_odom the odometry's antenna at
+  // the fix time, v_world its velocity, sigma_m the fix's 1-sigma (reported, floored by status),
+  // reg_cov the registration's translation covariance (white odometry noise).
+  GnssDecision Update(double t_s,
+                      const Eigen::Vector3d& z,
+                      const Eigen::Vector3d& p_odom,
+                      const Eigen::Vector3d& v_world,
+                      GnssStatus status,
+                      double sigma_m,
+                      const Eigen::Matrix3d& reg_cov);
+
+  // C: odometry frame -> W.
+  Eigen::Isometry3d Correction() const;
+  // The correction of T_W_G: the GNSS-aligned W (z) -> W.
+  Eigen::Isometry3d AlignmentCorrection() const;
+  const Vec& x() const { return x_; }
+  const Mat& P() const { return P_; }
+  double last_nis() const { return last_nis_; }
+  double inflation(GnssStatus s) const { return inflation_[static_cast<int>(s)]; }
+  double latency_s() const { return x_(11); }
+  int realignments() const { return realignments_; }
+  double drift_scale() const { return drift_scale_; }
+  const Eigen::Vector3d bias() const { return x_.segment<3>(8); }
+
+ private:
+  Eigen::Vector3d Predict(const Eigen::Vector3d& p_odom,
+                          const Eigen::Vector3d& v_world,
+                          Eigen::Matrix<double, 3, kN>* H) const;
+  void PropagateBias(double t_s, GnssStatus status, double sigma_m);
+  void Adapt(GnssStatus status, double nis);
+  void AdaptDrift(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& S);
+  void Realign(const Eigen::Vector3d& innovation);
+
+  GnssFilterConfig config_;
+  bool initialized_ = false;
+  Vec x_ = Vec::Zero();
+  Mat P_ = Mat::Zero();
+  double t_s_ = 0.0;
+  GnssStatus status_ = GnssStatus::kNone;
+  std::array<double, 4> inflation_{1.0, 1.0, 1.0, 1.0};
+  std::array<double, 4> nis_mean_{1.0, 1.0, 1.0, 1.0};
+  double last_nis_ = 0.0;
+  bool rejecting_ = false;
+  double reject_start_s_ = 0.0;
+  int realignments_ = 0;
+  double drift_scale_ = 1.0;
+  Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d alignment_prior_ = Eigen::Matrix3d::Identity();
+  // Displacement test: the previous accepted fix of the same status.
+  bool have_previous_ = false;
+  double prev_t_s_ = 0.0;
+  Eigen::Vector3d prev_z_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d prev_p_odom_ = Eigen::Vector3d::Zero();
+  double prev_white_var_ = 0.0;
+};
+
+}  // namespace fusion

@@ -1,0 +1,220 @@
+// Tests fusion/gnss_filter and the registration covariance (fusion/registration.h): a corridor's
+// covariance is long along it; a constant GNSS bias is absorbed, not followed; a false fix is
+// rejected and an honest one accepted; the adaptive noise grows with inconsistent fixes and
+// relaxes; drift and a yaw error of the odometry are corrected from exact GNSS.
+#include "fusion/gnss_filter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fusion/registration.h"
+#include "fusion/voxel_map.h"
+#include "worlds/rng.h"
+
+namespace fusion {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Drift covariance of one keyframe: (t, yaw) with these 1-sigmas.
+Eigen::Matrix4d Drift(double sigma_t_m, double sigma_yaw_rad) {
+  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+  q.topLeftCorner<3, 3>().diagonal().setConstant(sigma_t_m * sigma_t_m);
+  q(3, 3) = sigma_yaw_rad * sigma_yaw_rad;
+  return q;
+}
+
+const Eigen::Matrix3d kRegCov = Eigen::Matrix3d::Identity() * 1e-6;
+
+// A straight drive along x at 1 m/s, a fix every 0.1 s; `odom` maps the true antenna position to
+// the odometry's, `gnss` to the fix; a keyframe drift every 5 m. Returns the last decision.
+struct Drive {
+  GnssFilter filter;
+  double t = 0.0;
+  int accepted = 0, rejected = 0;
+
+  explicit Drive(const GnssFilterConfig& c = {}) : filter(c) { filter.Initialize(0.0); }
+
+  template <class Odom, class Gnss>
+  void Run(double duration_s,
+           Odom odom,
+           Gnss gnss,
+           GnssStatus status,
+           double sigma_m,
+           const Eigen::Matrix4d& drift) {
+    const double t_end = t + duration_s;
+    for (; t < t_end - 1e-9; t += 0.1) {
+      const Eigen::Vector3d truth(t, 0.0, 0.0);
+      const GnssDecision d = filter.Update(
+          t, gnss(t, truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), status, sigma_m, kRegCov);
+      (d == GnssDecision::kAccepted ? accepted : rejected)++;
+      if (std::fmod(t + 1e-6, 5.0) < 0.1) filter.AddDrift(drift, odom(truth));
+    }
+  }
+  Eigen::Vector3d Output(const Eigen::Vector3d& p_odom) const {
+    return filter.Correction() * p_odom;
+  }
+};
+
+const auto kExact = [](double, const Eigen::Vector3d& p) -> Eigen::Vector3d { return p; };
+const auto kPerfectOdometry = [](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p; };
+
+// Two smooth walls 4 m apart along x, densely sampled: translation along x is unconstrained.
+TEST(RegistrationCovariance, CorridorIsLongAlongItAndShortAcross) {
+  worlds::Rng rng(2);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 40000; ++i) {
+    const float x = static_cast<float>(rng.Uniform(-20.0, 20.0));
+    const float z = static_cast<float>(rng.Uniform(0.0, 3.0));
+    const float n = static_cast<float>(rng.Normal(0.0, 0.005));
+    pts.emplace_back(x, (i % 2 == 0 ? 2.0f : -2.0f) + n, z);
+  }
+  VoxelMap map(0.5, 20);
+  map.AddPoints(pts);
+  std::vector<Eigen::Vector3f> scan;
+  for (int i = 0; i < 4000; ++i) {
+    const float x = static_cast<float>(rng.Uniform(-15.0, 15.0));
+    const float z = static_cast<float>(rng.Uniform(0.2, 2.8));
+    const float n = static_cast<float>(rng.Normal(0.0, 0.005));
+    scan.emplace_back(x, (i % 2 == 0 ? 2.0f : -2.0f) + n, z);
+  }
+  const Eigen::Matrix<double, 6, 6> cov = RegistrationCovariance(
+      scan, map, Eigen::Isometry3d::Identity(), 0.3, Eigen::Vector3d(0, 0, 1.5), 1e-4, false);
+  const double sx = std::sqrt(cov(0, 0)), sy = std::sqrt(cov(1, 1));
+  EXPECT_LT(sy, 0.005);
+  EXPECT_GT(sx, 20.0 * sy) << "sx " << sx << " sy " << sy;
+
+  // Posts every 2 m along the walls constrain x as well.
+  std::vector<Eigen::Vector3f> posts = pts;
+  std::vector<Eigen::Vector3f> scan_posts = scan;
+  for (int k = -10; k <= 10; ++k) {
+    for (int j = 0; j < 200; ++j) {
+      const double a = rng.Uniform(0.0, 6.283185307179586);
+      const Eigen::Vector3f p(static_cast<float>(2.0 * k + 0.1 * std::cos(a)),
+                              static_cast<float>(1.5 + 0.1 * std::sin(a)),
+                              static_cast<float>(rng.Uniform(0.0, 3.0)));
+      posts.push_back(p);
+      if (std::abs(k) <= 7 && j % 4 == 0) scan_posts.push_back(p);
+    }
+  }
+  VoxelMap map_posts(0.5, 20);
+  map_posts.AddPoints(posts);
+  const Eigen::Matrix<double, 6, 6> cov_posts =
+      RegistrationCovariance(scan_posts, map_posts, Eigen::Isometry3d::Identity(), 0.3,
+                             Eigen::Vector3d(0, 0, 1.5), 1e-4, false);
+  EXPECT_LT(std::sqrt(cov_posts(0, 0)), 0.2 * sx);
+}
+
+TEST(GnssFilter, ConstantBiasIsAbsorbedNotFollowed) {
+  Drive d;
+  const Eigen::Vector3d bias(0.3, -0.2, 0.0);
+  // Float fixes off by a constant 0.36 m for 30 s; the odometry is perfect and says so.
+  d.Run(
+      30.0, kPerfectOdometry,
+      [&](double, const Eigen::Vector3d& p) -> Eigen::Vector3d { return p + bias; },
+      GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
+  const Eigen::Vector3d p(30.0, 0.0, 0.0);
+  EXPECT_LT((d.Output(p) - p).norm(), 0.02);
+  EXPECT_EQ(d.rejected, 0);
+  // What explains the fixes is the GNSS side: the bias and the T_W_G correction.
+  const Eigen::Vector3d explained = d.filter.bias() + d.filter.x().segment<3>(0);
+  EXPECT_LT((explained - bias).head<2>().norm(), 0.05);
+}
+
+TEST(GnssFilter, FalseFixIsRejectedAndHonestFixesAccepted) {
+  Drive d;
+  d.Run(60.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.rejected, 0);
+  // A wrong integer fix: 0.3 m off, reported fixed with a 2 cm sigma, for 30 s.
+  const int before = d.accepted;
+  d.Run(
+      30.0, kPerfectOdometry,
+      [](double, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+        return p + Eigen::Vector3d(0.0, 0.3, 0.0);
+      },
+      GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.accepted, before);
+  EXPECT_GE(d.rejected, 299);
+  const Eigen::Vector3d p(d.t, 0.0, 0.0);
+  EXPECT_LT((d.Output(p) - p).norm(), 0.02);
+  // Honest fixes again: accepted.
+  const int rejected = d.rejected;
+  d.Run(5.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.rejected, rejected);
+}
+
+TEST(GnssFilter, AdaptiveInflationGrowsWithInconsistentFixesAndRelaxes) {
+  Drive d;
+  worlds::Rng rng(9);
+  auto noisy = [&](double scale) {
+    return [&rng, scale](double, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+      return p + Eigen::Vector3d(rng.Normal(0.0, scale), rng.Normal(0.0, scale), 0.0);
+    };
+  };
+  // The white share of a 0.3 m fix (bias_fraction 0.9): consistent with the model.
+  const double white = 0.3 * std::sqrt(0.1);
+  d.Run(20.0, kPerfectOdometry, noisy(white), GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
+  const double consistent = d.filter.inflation(GnssStatus::kFloat);
+  EXPECT_LT(consistent, 2.0);
+  // Four times the white noise the receiver's 0.3 m allows: the factor grows.
+  d.Run(20.0, kPerfectOdometry, noisy(4.0 * white), GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
+  const double inconsistent = d.filter.inflation(GnssStatus::kFloat);
+  EXPECT_GT(inconsistent, 2.0 * consistent);
+  d.Run(60.0, kPerfectOdometry, noisy(white), GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
+  EXPECT_LT(d.filter.inflation(GnssStatus::kFloat), 0.5 * inconsistent);
+}
+
+TEST(GnssFilter, OdometryDriftIsCorrectedByExactGnss) {
+  Drive d;
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  // From 30 m on each keyframe (every 5 m) adds 10 cm of sideways error, as its registration
+  // covariance says: the odometry of a keyframe map drifts when a keyframe is placed. (An error
+  // growing from the start would be a heading error of W itself: the T_W_G yaw absorbs it.)
+  auto drifting = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const double steps = std::floor(std::max(0.0, p.x() - 30.0) / 5.0 + 1e-6);
+    return p + Eigen::Vector3d(0.0, 0.1 * steps, 0.0);
+  };
+  d.Run(60.0, drifting, kExact, GnssStatus::kFixed, 0.02, Drift(0.1, 0.0));
+  const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
+  EXPECT_GT((drifting(p) - p).norm(), 1.0);
+  EXPECT_LT((d.Output(drifting(p)) - p).norm(), 0.05);
+}
+
+TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
+  Drive d;
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDeg));
+  // At 30 m a registration with a weakly observed yaw (its covariance says 2 degrees) turns the
+  // odometry's heading by 2 degrees (about the point at 30 m).
+  const double err = 2.0 * kDeg;
+  const Eigen::Vector3d c(30.0, 0.0, 0.0);
+  d.filter.AddDrift(Drift(0.001, err), c);
+  auto yawed = [err, c](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return c + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (p - c);
+  };
+  d.Run(30.0, yawed, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDeg));
+  // The output frame turns the heading back: psi_c = -2 deg, the position on the truth.
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDeg);
+  const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
+  EXPECT_GT((yawed(p) - p).norm(), 0.9);
+  EXPECT_LT((d.Output(yawed(p)) - p).norm(), 0.03);
+}
+
+TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
+  GnssFilterConfig c;
+  Drive d(c);
+  const double latency = 0.15;
+  // Speed alternating between 0.5 and 2 m/s every 5 s: the fix lags by v * latency.
+  double x = 0.0;
+  for (double t = 0.0; t < 120.0; t += 0.1) {
+    const double v = std::fmod(t, 10.0) < 5.0 ? 0.5 : 2.0;
+    x += v * 0.1;
+    const Eigen::Vector3d p(x, 0.0, 0.0);
+    d.filter.Update(t, p - Eigen::Vector3d(v * latency, 0.0, 0.0), p, Eigen::Vector3d(v, 0, 0),
+                    GnssStatus::kFixed, 0.02, kRegCov);
+  }
+  EXPECT_NEAR(d.filter.latency_s(), latency, 0.03);
+}
+
+}  // namespace
+}  // namespace fusion
