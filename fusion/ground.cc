@@ -154,8 +154,8 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
     scan_normal_.setZero();
   }
   for (std::size_t c = 0; c < num_coarse; ++c) {
-    const Eigen::Vector3f n = planes_[c].isZero() ? Eigen::Vector3f::Zero()
-                                                  : FitNormal(coarse_sums_[c]);
+    const Eigen::Vector3f n =
+        planes_[c].isZero() ? Eigen::Vector3f::Zero() : FitNormal(coarse_sums_[c]);
     if (n.isZero()) {
       normals_[c] = scan_normal_;  // a line or too few points: the scan's plane
     } else if (n.z() >= min_cos_tilt_) {

@@ -198,6 +198,14 @@ Eigen::Vector3d Odometry::GnssBodyInWorld(const AcceptedFix& f,
   return WorldFromEnu() * f.p_enu_antenna - q_world_body * extrinsics_.T_body_antenna.translation();
 }
 
+bool Odometry::LosesGnssTrack() {
+  // Mode gnss has nothing but the IMU through an outage: once the prediction has left d_G, every
+  // fix fails Eq. (5) for ever. After kLostFixes consecutive such fixes the estimate is lost and
+  // restarts from the fixes (ProcessGnssOnly).
+  constexpr int kLostFixes = 10;
+  return !UsesLidar() && ++health_streak_ >= kLostFixes;
+}
+
 void Odometry::AddGnss(const GnssFix& f) {
   if (!UsesGnss()) return;  // lio/lo never read GNSS
   ++gnss_counts_.received;
@@ -252,7 +260,9 @@ void Odometry::AddGnss(const GnssFix& f) {
     // fix must agree to within d_G (Eq. 5 on the rotation-invariant part).
     const double d_g = (a.p_enu_antenna - first_fix_enu_).norm();
     const double d_w = (p_pred_antenna - first_fix_world_antenna_).norm();
-    if (std::abs(d_g - d_w) >= config_.gnss_health_distance_m) {
+    const bool healthy = std::abs(d_g - d_w) < config_.gnss_health_distance_m;
+    if (!healthy && LosesGnssTrack()) gnss_lost_ = true;
+    if (!healthy && !gnss_lost_) {
       ++gnss_counts_.rejected_health;
       ++faults_.gnss_jumps;
       scan_gnss_jump_ = true;
@@ -265,13 +275,16 @@ void Odometry::AddGnss(const GnssFix& f) {
     const Eigen::Vector3d p_gnss =
         GnssBodyInWorld(a, Eigen::Quaterniond(C.linear()) * live_.q_world_body);
     double d2 = 0.0;
-    if (!GnssHealthy(p_gnss, C * p_pred, config_.gnss_health_distance_m, &d2)) {
+    const bool healthy = GnssHealthy(p_gnss, C * p_pred, config_.gnss_health_distance_m, &d2);
+    if (!healthy && LosesGnssTrack()) gnss_lost_ = true;
+    if (!healthy && !gnss_lost_) {
       ++gnss_counts_.rejected_health;
       ++faults_.gnss_jumps;
       scan_gnss_jump_ = true;
       return reject(GnssReject::kHealthDistance);
     }
   }
+  health_streak_ = 0;
   ++gnss_counts_.accepted;
   ++scan_gnss_accepted_;
   state_.gnss_healthy = true;
@@ -894,6 +907,20 @@ void Odometry::ProcessGnssOnly(double t_prev, double t_end, Clock::time_point t0
   const NavState prior_end = trajectory_.At(t_end);
   const std::optional<Eigen::Vector3d> g = GnssOnlyPosition(t_prev, t_end);
   observer_.nav = prior_end;
+  if (g && gnss_lost_ && fixes_.size() >= 2) {
+    // Restart from the fixes: the position, and the velocity of the last two fixes.
+    const AcceptedFix& last = fixes_.back();
+    const AcceptedFix& before = fixes_[fixes_.size() - 2];
+    if (last.t_s - before.t_s > 1e-3 && last.t_s - before.t_s < 1.0) {
+      observer_.nav.p_world_body = *g;
+      observer_.nav.v_world_body = WorldFromEnu().linear() *
+                                   (last.p_enu_antenna - before.p_enu_antenna) /
+                                   (last.t_s - before.t_s);
+      observer_.accel_bias_mps2 = calibration_.accel_bias_mps2;
+      gnss_lost_ = false;
+      ++gnss_counts_.restarts;
+    }
+  }
   if (g) {
     Eigen::Isometry3d T_meas = prior_end.T_world_body();
     T_meas.translation() = *g;

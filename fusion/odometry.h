@@ -153,6 +153,7 @@ struct GnssCounters {
   int realignments = 0;           // gnss_filter.h: re-alignments after a long rejection
   double drift_scale_max = 1.0;   // gnss_filter.h: largest adaptive scale of the drift noise
   double latency_s = 0.0;         // gnss_filter.h: the estimated fix latency (last)
+  int restarts = 0;               // mode gnss: restarts from the fixes after losing them
 };
 
 class Odometry {
@@ -246,6 +247,8 @@ class Odometry {
                                   const Eigen::Quaterniond& q_world_body) const;
   double GnssWeight(double sigma_m) const;
   void RepropagateLive();
+  // Counts a fix failing the health check; true once mode gnss has lost the fixes.
+  bool LosesGnssTrack();
 
   Config config_;
   Extrinsics extrinsics_;
@@ -287,6 +290,8 @@ class Odometry {
   Eigen::Matrix<double, 6, 6> reg_cov_ = Eigen::Matrix<double, 6, 6>::Identity();
   // Mode gnss: the heading-dead-reckoned antenna track for the T_W_G yaw (no odometry track).
   bool dr_started_ = false;
+  int health_streak_ = 0;   // consecutive fixes failing Eq. (5)
+  bool gnss_lost_ = false;  // mode gnss: the prediction left the fixes; restart from them
   Eigen::Vector3d dr_prev_enu_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d dr_world_ = Eigen::Vector3d::Zero();
   int scan_gnss_accepted_ = 0;

@@ -74,6 +74,7 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   report->faults["gnss_realignments"] = gnss.realignments;
   report->faults["gnss_drift_scale_max"] = gnss.drift_scale_max;
   report->faults["gnss_latency_s"] = gnss.latency_s;
+  report->faults["gnss_restarts"] = gnss.restarts;
 }
 
 nlohmann::ordered_json CheckExpect(const std::string& mode,

@@ -13,7 +13,7 @@ world:
 lidar:
   preset: rs_ruby_plus_128
 run:
-  modes: [glio, lio]
+  modes: [glio, lio, gnss]
 expect:                        # measured 0.015-0.03 m for glio (seed 1); the bound leaves margin
   glio: {ate_trans_rmse_m_max: 0.1, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.5}

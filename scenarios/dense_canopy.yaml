@@ -15,7 +15,7 @@ lidar:
 gnss:
   canopy_loss_db: 10.0
 run:
-  modes: [glio, lio]
+  modes: [glio, lio, gnss]
 expect:                        # measured 0.015-0.03 m for glio (seed 1); the bound leaves margin
   glio: {ate_trans_rmse_m_max: 0.1, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.5}

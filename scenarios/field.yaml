@@ -74,7 +74,7 @@ gnss:
   nlos:
     max_reflector_distance_m: 20.0  # reflections off trunks and crowns (Groves 2013, ch. 10)
 run:
-  modes: [glio, lio, lo]
+  modes: [glio, lio, lo, gnss]
 expect:                        # test bounds ~2.5x the seed-1 result (glio 0.063 m, lio 0.030 m,
                                # lo 0.040 m), not targets: the effects are not tuned to them
   glio: {ate_trans_rmse_m_max: 0.15, ate_rot_rmse_deg_max: 1.5, row_switches_max: 0}

@@ -14,7 +14,7 @@ gnss:
     - start_s: 30.0
       duration_s: 60.0
 run:
-  modes: [glio, lio]
+  modes: [glio, lio, gnss]
 expect:                        # a 60 s outage in a row: max error <= 0.3 m, recovery <= 3 s
   glio: {ate_trans_rmse_m_max: 0.05, outage_max_error_m_max: 0.3, recovery_s_max: 3.0,
          row_switches_max: 0}

@@ -10,7 +10,7 @@ world:
 lidar:
   preset: rs_ruby_plus_128
 run:
-  modes: [glio, lio, lo]
+  modes: [glio, lio, lo, gnss]
 expect:                        # glio at the issue's target; the baselines only must not diverge
   glio: {ate_trans_rmse_m_max: 0.05, ate_rot_rmse_deg_max: 0.5, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.5}

@@ -17,4 +17,4 @@ robot:
 lidar:
   preset: rs_ruby_plus_128
 run:
-  modes: [glio, lio]
+  modes: [glio, lio, gnss]

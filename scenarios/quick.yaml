@@ -83,7 +83,7 @@ fusion:                        # the GLIO core (fusion/config.h)
   keyframe_distance_m: 5.0     # distance between map keyframes
 
 run:
-  modes: [glio]                # fusion modes run on the same simulated data: glio, lio, lo
+  modes: [glio]                # fusion modes run on the same simulated data: glio, lio, lo, gnss
 
 expect:                        # thresholds a run checks (exit 1 if missed); < 0 or absent: off
   glio: {ate_trans_rmse_m_max: 0.15, ate_rot_rmse_deg_max: 1.0, row_switches_max: 0}

@@ -22,6 +22,6 @@ gnss:
   elevation_mask_deg: 10.0     # satellites below this elevation are not tracked
   canopy_loss_db: 6.0          # signal loss per canopy crossing on the line of sight
 run:
-  modes: [glio]
+  modes: [glio, lio, gnss]
 expect:                        # issue targets (paper's orchard result: 0.068 m / 0.856 deg)
   glio: {ate_trans_rmse_m_max: 0.05, ate_rot_rmse_deg_max: 0.5, row_switches_max: 0}

@@ -18,4 +18,4 @@ robot:
 lidar:
   preset: vlp16
 run:
-  modes: [glio, lio]
+  modes: [glio, lio, gnss]

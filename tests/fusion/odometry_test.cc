@@ -127,6 +127,28 @@ double MaxErrorAfter(const Odometry& odo, const testing::Trajectory& traj, doubl
   return e;
 }
 
+// Mode gnss through an outage during which the accelerometer is off by 0.8 m/s^2: the IMU-only
+// prediction ends metres away, every returning fix fails Eq. (5), and the mode restarts from
+// the fixes instead of rejecting them for ever.
+TEST(Odometry, GnssModeRestartsFromTheFixesAfterAnOutage) {
+  Sequence s;
+  Config c;
+  c.mode = Mode::kGnss;
+  Odometry odo(c, s.ex);
+  SpikedImu imu{&odo, 10.0, 15.0, 0.8};
+  auto gnss = [&s](double t) {
+    GnssFix f = testing::GnssAt(s.traj, t, s.ex, kLat0, kLon0, kAlt0, 0.5, GnssStatus::kFixed, 12);
+    if (t >= 9.0 && t < 16.0) f.status = GnssStatus::kNone;
+    return f;
+  };
+  testing::RunSequence(&imu, s.scene, s.traj, s.ex, s.lidar, 23.0, 200.0, 10.0, gnss);
+  EXPECT_GT(odo.Faults().gnss_jumps, 0);
+  EXPECT_EQ(odo.GnssCounts().restarts, 1);
+  // Without the restart it ends 30 m off; what remains is the T_W_G heading, dead-reckoned across
+  // the outage along this winding lane (mode gnss has no odometry track).
+  EXPECT_LT(MaxErrorAfter(odo, s.traj, 19.0), 1.5);
+}
+
 // A 5 g, 50 ms accelerometer spike (a shock, or a glitch of the part) says the vehicle gained
 // 2.5 m/s in a sweep: the plausibility check holds the velocity over that sweep and the error
 // stays at centimetres. Without the check the observer's velocity correction is too slow and
