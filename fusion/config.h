@@ -77,6 +77,9 @@ struct Config {
   // than a wrong integer fix survives before the satellites' motion exposes it (tens of seconds,
   // an assumption: REALISM-FACTS part 2 sec. 4 found no published duration).
   double gnss_realign_s = 60.0;
+  // Largest adaptive scale of the drift noise (gnss_filter.h); 1 = off, the default: the test
+  // cannot tell a drifting odometry from an unmodelled receiver bias (NLOS multipath).
+  double gnss_drift_scale_max = 1.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
   // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m
@@ -160,6 +163,7 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_gate_chi2", &c.gnss_gate_chi2, 1.0, 1e6);
   v.Value("gnss_adaptive_window", &c.gnss_adaptive_window, 1, 100000);
   v.Value("gnss_realign_s", &c.gnss_realign_s, 1.0, 1e5);
+  v.Value("gnss_drift_scale_max", &c.gnss_drift_scale_max, 1.0, 1e6);
   v.Value("registration_drift_floor_m", &c.registration_drift_floor_m, 0.0, 10.0);
   v.Value("imu_calibration_s", &c.imu_calibration_s, 0.5, 30.0);
   v.Value("imu_max_gap_s", &c.imu_max_gap_s, 0.001, 10.0);

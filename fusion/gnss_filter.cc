@@ -157,6 +157,7 @@ GnssDecision GnssFilter::Update(double t_s,
   last_nis_ = y.dot(S_ldlt.solve(y));
   // The adaptive factor learns from the NIS without its own inflation.
   Adapt(status, y.dot((HPHt + white_raw).ldlt().solve(y)));
+  AdaptDrift(y, S);
   if (!std::isfinite(last_nis_) || last_nis_ > config_.gate_chi2) {
     if (!rejecting_) {
       rejecting_ = true;
@@ -167,7 +168,6 @@ GnssDecision GnssFilter::Update(double t_s,
     return GnssDecision::kRejectedInnovation;
   }
   rejecting_ = false;
-  AdaptDrift(y, S);
 
   // Displacement test against the previous accepted fix of this status: the fix's displacement
   // against the odometry's, both carried into the GNSS-aligned frame by the current state.

@@ -42,7 +42,10 @@
 //     is an error the model calls impossible, slow and not explained by the bias: the odometry
 //     drifts faster than its registration covariance says (the covariance of ICP is known to be
 //     optimistic: Brossard et al., ICRA 2020). The drift noise is then scaled up (x1.05 per fix,
-//     at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1.
+//     at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1. Off by
+//     default: under the field preset's NLOS multipath the test fires on the receiver's
+//     unmodelled bias as well, and the scaled drift then let glio follow it (ATE 0.048 m
+//     against lio's 0.029 m, seed 2).
 #pragma once
 
 #include <Eigen/Core>
@@ -65,7 +68,8 @@ struct GnssFilterConfig {
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;
-  double drift_scale_max = 1e4;
+  // 1: off (the default; see Config::gnss_drift_scale_max).
+  double drift_scale_max = 1.0;
   double adaptive_max = 100.0;  // largest inflation of the white variance
 };
 

@@ -840,6 +840,7 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     fc.gate_chi2 = config_.gnss_gate_chi2;
     fc.adaptive_window = config_.gnss_adaptive_window;
     fc.realign_s = config_.gnss_realign_s;
+    fc.drift_scale_max = config_.gnss_drift_scale_max;
     fc.alignment_sigma_m = alignment_.sigma_m();
     fc.alignment_sigma_rad =
         std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));

@@ -181,6 +181,32 @@ TEST(GnssFilter, OdometryDriftIsCorrectedByExactGnss) {
   EXPECT_LT((d.Output(drifting(p)) - p).norm(), 0.05);
 }
 
+// The odometry drifts 10 cm per keyframe but claims 1 mm: with the adaptive drift noise the
+// running mean innovation scales the drift up and exact GNSS pulls the output back; without it
+// the output keeps the drift (the default, gnss_filter.h says why).
+TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
+  auto drifting = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const double steps = std::floor(std::max(0.0, p.x() - 30.0) / 5.0 + 1e-6);
+    return p + Eigen::Vector3d(0.0, 0.1 * steps, 0.0);
+  };
+  double error[2] = {0.0, 0.0};
+  double scale[2] = {0.0, 0.0};
+  for (int adaptive = 0; adaptive < 2; ++adaptive) {
+    GnssFilterConfig c;
+    c.drift_scale_max = adaptive ? 1e4 : 1.0;
+    Drive d(c);
+    d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+    d.Run(60.0, drifting, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+    const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
+    error[adaptive] = (d.Output(drifting(p)) - p).norm();
+    scale[adaptive] = d.filter.drift_scale();
+  }
+  EXPECT_EQ(scale[0], 1.0);
+  EXPECT_GT(error[0], 0.5);
+  EXPECT_GT(scale[1], 10.0);
+  EXPECT_LT(error[1], 0.2 * error[0]);
+}
+
 TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
   Drive d;
   d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDeg));
