@@ -53,6 +53,7 @@ void RegisterRecord(CLI::App& app);
 void RegisterReplay(CLI::App& app);
 void RegisterWorld(CLI::App& app);
 void RegisterRender(CLI::App& app);
+void RegisterScore(CLI::App& app);
 void RegisterRealism(CLI::App& app);
 
 }  // namespace app

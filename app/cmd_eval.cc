@@ -18,9 +18,9 @@ namespace {
 struct EvalArgs {
   std::string gt_path;
   std::string est_path;
-  std::string align = "se3";
+  std::string align = "none";  // evo_ape's default
   double rpe_delta = 1.0;
-  std::string rpe_unit = "m";
+  std::string rpe_unit = "f";  // evo_rpe's default: 1 frame
   double max_diff_s = harness::kDefaultMaxTimeDiff_s;
   std::string json_path;
 };
@@ -30,11 +30,37 @@ std::string StatsRow(const char* name, const reports::Stats& s) {
                      name, s.rmse, s.mean, s.median, s.std, s.min, s.max, s.n);
 }
 
+// The evo command lines that give the same numbers (evo's own defaults: no alignment, RPE per
+// 1 frame, t_max_diff 0.01 s, translation part). posyaw has no evo flag.
+std::string EvoCommands(const EvalArgs& args, const harness::MetricsOptions& options) {
+  const char* flag = options.align == harness::AlignMode::kSe3    ? " -a"
+                     : options.align == harness::AlignMode::kSim3 ? " -as"
+                                                                  : "";
+  std::string common = fmt::format("tum {} {}", args.gt_path, args.est_path);
+  if (options.max_time_diff_s != 0.01)
+    common += fmt::format(" --t_max_diff {}", options.max_time_diff_s);
+  std::string rpe = common;
+  if (options.rpe_delta != 1.0 || options.rpe_unit != harness::RpeUnit::kFrames) {
+    rpe += fmt::format(" --delta {} --delta_unit {}", options.rpe_delta,
+                       harness::ToString(options.rpe_unit));
+  }
+  if (options.align == harness::AlignMode::kPosYaw) {
+    return "evo: posyaw alignment has no evo flag (rpg_trajectory_evaluation's posyaw); "
+           "--align none and the anchored rows are evo_ape " +
+           common + "\n";
+  }
+  return fmt::format(
+      "same numbers from evo:\n  evo_ape {0}{1}\n  evo_ape {0}{1} --pose_relation angle_deg\n"
+      "  evo_rpe {2}{1}\n  evo_rpe {2}{1} --pose_relation angle_deg\n",
+      common, flag, rpe);
+}
+
 void RunEval(const EvalArgs& args) {
   harness::MetricsOptions options;
   if (!harness::ParseAlignMode(args.align, &options.align)) {
     throw ExitError(
-        2, fmt::format("glio eval: --align must be se3, sim3 or none (got '{}')", args.align));
+        2,
+        fmt::format("glio eval: --align must be none, posyaw, se3 or sim3 (got '{}')", args.align));
   }
   if (!harness::ParseRpeUnit(args.rpe_unit, &options.rpe_unit)) {
     throw ExitError(2,
@@ -83,7 +109,7 @@ void RunEval(const EvalArgs& args) {
     }
   }
 
-  // Table.
+  // Table: the aligned figures, and the anchored ones beside them when an alignment was asked.
   std::string out =
       fmt::format("glio eval: {} poses of {} matched {} of {} (max dt {} s), alignment {}",
                   est.size(), args.est_path, m.association.size(), gt.size(),
@@ -94,7 +120,16 @@ void RunEval(const EvalArgs& args) {
   out += fmt::format("{:<16} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}\n", "", "rmse", "mean",
                      "median", "std", "min", "max", "n");
   out += StatsRow("ATE trans [m]", m.ate.trans_m);
-  out += StatsRow("ATE rot [deg]", m.ate.rot_deg);
+  if (m.condition.ill_conditioned) {
+    out +=
+        fmt::format("{:<16} (not meaningful: the alignment is ill-conditioned)\n", "ATE rot [deg]");
+  } else {
+    out += StatsRow("ATE rot [deg]", m.ate.rot_deg);
+  }
+  if (options.align != harness::AlignMode::kNone) {
+    out += StatsRow("anchored [m]", m.ate_anchored.trans_m);
+    out += StatsRow("anchored [deg]", m.ate_anchored.rot_deg);
+  }
   const std::string rpe_unit = options.rpe_unit == harness::RpeUnit::kMeters ? "m" : "f";
   out += StatsRow("RPE trans [m]", m.rpe.trans_m);
   out += StatsRow("RPE rot [deg]", m.rpe.rot_deg);
@@ -105,6 +140,8 @@ void RunEval(const EvalArgs& args) {
   } else {
     out += "KITTI: no 100 m segment fits the ground truth\n";
   }
+  if (m.condition.ill_conditioned) out += "warning: " + m.condition.warning + "\n";
+  out += EvoCommands(args, options);
   std::fputs(out.c_str(), stdout);
 
   // JSON: the same ate/rpe/kitti block as report.json, at the top level.
@@ -117,6 +154,8 @@ void RunEval(const EvalArgs& args) {
     j["scale"] = m.alignment.scale;
     j["matched_poses"] = m.association.size();
     j["ate"] = reports::ToJson(m.ate);
+    j["ate_anchored"] = reports::ToJson(m.ate_anchored);
+    j["alignment"] = reports::ToJson(harness::ToAlignmentBlock(m.condition));
     j["rpe"] = reports::ToJson(m.rpe);
     j["kitti"] = reports::ToJson(m.kitti);
     try {
@@ -142,11 +181,14 @@ void RegisterEval(CLI::App& app) {
       ->type_name("EST.tum")
       ->required();
   cmd->add_option("--align", args->align,
-                  "Umeyama alignment of the estimate onto the truth: se3 (default), sim3 (with "
-                  "scale) or none")
-      ->type_name("se3|sim3|none");
-  cmd->add_option("--rpe-delta", args->rpe_delta, "RPE pair distance (default 1)")->type_name("D");
-  cmd->add_option("--rpe-unit", args->rpe_unit, "RPE delta unit: m (metres, default) or f (frames)")
+                  "Alignment of the estimate onto the truth: none (default, as evo_ape), posyaw "
+                  "(translation + yaw, as rpg_trajectory_evaluation), se3 (evo -a) or sim3 "
+                  "(evo -as)")
+      ->type_name("none|posyaw|se3|sim3");
+  cmd->add_option("--rpe-delta", args->rpe_delta, "RPE pair distance (default 1, as evo_rpe)")
+      ->type_name("D");
+  cmd->add_option("--rpe-unit", args->rpe_unit,
+                  "RPE delta unit: f (frames, default, as evo_rpe) or m (metres)")
       ->type_name("f|m");
   cmd->add_option("--max-diff", args->max_diff_s,
                   "Largest time difference of associated poses in seconds (default 0.01)")

@@ -89,6 +89,17 @@ harness::SweepOutcome RunOnBackend(const SweepArgs& args,
   return outcome;
 }
 
+// The modes that missed a check, as sweep.csv and index.html mark them (passed = 0, FAIL).
+void PrintFailedModes(const harness::SweepSummary& summary) {
+  if (summary.failed_modes.empty()) {
+    std::printf("every mode of every run met its checks\n");
+    return;
+  }
+  std::printf("%zu mode(s) missed a check (FAIL in sweep.csv and index.html):\n",
+              summary.failed_modes.size());
+  for (const std::string& m : summary.failed_modes) std::printf("FAIL %s\n", m.c_str());
+}
+
 void Sweep(const SweepArgs& args) {
   CheckOptionCombination(args);
   const harness::Scenario base = LoadScenarioArgs(args.scenario);
@@ -115,9 +126,10 @@ void Sweep(const SweepArgs& args) {
   harness::WriteSweepPlanFile(plan, base.name, options.out_dir);
   const harness::SweepOutcome outcome = RunOnBackend(args, plan, options, base.name);
   if (args.slurm.dry_run) return;
-  const int rows = harness::WriteSweepReport(plan, options.out_dir, base.name);
+  const harness::SweepSummary summary = harness::WriteSweepReport(plan, options.out_dir, base.name);
   std::printf("%d runs done (%d already complete), %d failed; sweep.csv has %d rows\n", outcome.ran,
-              outcome.skipped, outcome.failed, rows);
+              outcome.skipped, outcome.failed, summary.rows);
+  PrintFailedModes(summary);
   for (std::size_t i = 0; i < outcome.failed_runs.size(); ++i) {
     const std::string& name = outcome.failed_runs[i];
     std::printf("FAILED %s: %s (see %s/runs/%s/run.log)\n", name.c_str(),
@@ -138,7 +150,8 @@ void Collect(const SweepArgs& args) {
   const harness::CollectOutcome outcome = harness::CollectSweep(args.collect_dir);
   std::printf("collected %s: %d of %d runs complete; sweep.csv has %d rows\n",
               outcome.title.c_str(), outcome.total - static_cast<int>(outcome.missing.size()),
-              outcome.total, outcome.rows);
+              outcome.total, outcome.summary.rows);
+  PrintFailedModes(outcome.summary);
   for (const std::string& name : outcome.missing) {
     std::printf("MISSING %s (no complete %s/runs/%s/report.json)\n", name.c_str(),
                 args.collect_dir.c_str(), name.c_str());

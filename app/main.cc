@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app::RegisterReplay(app);
   app::RegisterWorld(app);
   app::RegisterRender(app);
+  app::RegisterScore(app);
   app::RegisterRealism(app);
 
   // Subcommands run inside parse() (their callbacks) and report failure by throwing.

@@ -22,7 +22,10 @@ TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
   m.gt_matched = gt.Select(m.association.gt_index);
   m.est_matched = est.Select(m.association.est_index);
   m.est_aligned = AlignTrajectory(m.gt_matched, m.est_matched, options.align, &m.alignment);
+  m.condition =
+      AlignmentConditionOf(m.est_matched.position_m, m.gt_matched.position_m, options.align);
   m.ate = ComputeAte(m.gt_matched, m.est_aligned);
+  m.ate_anchored = ComputeAte(m.gt_matched, m.est_matched);
   m.rpe = ComputeRpe(m.gt_matched, m.est_aligned, options.rpe_delta, options.rpe_unit);
   m.kitti = ComputeKitti(m.gt_matched, m.est_aligned);
   return m;
@@ -39,13 +42,30 @@ int LatestEpoch(const std::vector<GnssEpochRecord>& epochs, double t) {
 
 }  // namespace
 
-RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& options) {
+reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c) {
+  reports::AlignmentBlock b;
+  b.singular_values = {c.singular_values[0], c.singular_values[1], c.singular_values[2]};
+  b.spread_ratio = c.spread_ratio;
+  b.ill_conditioned = c.ill_conditioned;
+  b.warning = c.warning;
+  return b;
+}
+
+RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& mode_options) {
   RunMetrics out;
   const Trajectory& truth = *inputs.truth;
   const Trajectory& estimate = *inputs.estimate;
+  const ModeTraits traits = inputs.traits ? *inputs.traits : TraitsOf(inputs.mode);
+  MetricsOptions options = mode_options;
+  if (options.align_by_mode) options.align = DefaultAlignment(traits);
+  options.outages.score_recovery = traits.uses_gnss;
   out.trajectory = EvaluateTrajectories(truth, estimate, options);
   const TrajectoryMetrics& tm = out.trajectory;
   reports::ModeReport& r = out.report;
+  r.headline = traits.uses_gnss ? "anchored" : "aligned";
+  r.ate_anchored = tm.ate_anchored;
+  r.align = ToString(options.align);
+  r.alignment = ToAlignmentBlock(tm.condition);
   r.ate = tm.ate;
   r.rpe = tm.rpe;
   r.kitti = tm.kitti;

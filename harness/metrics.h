@@ -5,6 +5,7 @@
 //                         and the per-timestamp error rows of errors.csv, for one fusion mode.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "harness/metrics_rows.h"
 #include "harness/metrics_rpe.h"
 #include "harness/metrics_stats.h"
+#include "harness/mode_traits.h"
 #include "reports/csv_io.h"
 #include "reports/report_json.h"
 #include "worlds/world.h"
@@ -23,7 +25,8 @@
 namespace harness {
 
 struct MetricsOptions {
-  AlignMode align = AlignMode::kSe3;  // evo_ape/evo_rpe -a (se3), -as (sim3), none
+  AlignMode align = AlignMode::kSe3;  // evo_ape/evo_rpe -a (se3), -as (sim3), posyaw, none
+  bool align_by_mode = true;          // ComputeRunMetrics: DefaultAlignment of the mode instead
   double max_time_diff_s = kDefaultMaxTimeDiff_s;
   double rpe_delta = 1.0;
   RpeUnit rpe_unit = RpeUnit::kMeters;
@@ -38,12 +41,15 @@ struct TrajectoryMetrics {
   Trajectory est_matched;  // associated estimate poses, as given
   Trajectory est_aligned;  // est_matched after the alignment
   Similarity alignment;
+  AlignmentCondition condition;  // of the alignment used
   reports::AteBlock ate;
+  reports::AteBlock ate_anchored;  // est_matched as given (no alignment)
   reports::RpeBlock rpe;
   reports::KittiBlock kitti;
 };
 
-// Throws AlignmentError when fewer than 3 pairs match or the positions are degenerate.
+// Throws AlignmentError when fewer than 3 pairs match or the positions are degenerate. The
+// condition of the alignment is measured, never thrown: an ill-conditioned one is a warning.
 TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
                                        const Trajectory& est,
                                        const MetricsOptions& options);
@@ -52,6 +58,7 @@ TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
 // the orchard frame of the world (the harness maps the estimate from W with the start pose).
 struct RunInputs {
   std::string mode = "glio";
+  std::optional<ModeTraits> traits;  // empty: TraitsOf(mode)
   const Trajectory* truth = nullptr;
   const Trajectory* estimate = nullptr;
   const std::vector<worlds::Lane>* lanes = nullptr;  // may be null (no row scores)
@@ -70,5 +77,8 @@ struct RunMetrics {
 };
 
 RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& options);
+
+// The alignment block of a report from the measured condition.
+reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c);
 
 }  // namespace harness

@@ -14,14 +14,14 @@ bool Usable(const GnssEpochRecord& e, const OutageOptions& options) {
   return static_cast<int>(e.status) >= static_cast<int>(options.usable_min_status);
 }
 
-// First usable epoch at or after t; the last epoch's stamp when none is.
-double NextUsable(const std::vector<GnssEpochRecord>& epochs,
-                  double t,
-                  const OutageOptions& options) {
+// First usable epoch at or after t, or nullptr.
+const GnssEpochRecord* NextUsable(const std::vector<GnssEpochRecord>& epochs,
+                                  double t,
+                                  const OutageOptions& options) {
   for (const GnssEpochRecord& e : epochs) {
-    if (e.t_s >= t && Usable(e, options)) return e.t_s;
+    if (e.t_s >= t && Usable(e, options)) return &e;
   }
-  return epochs.back().t_s;
+  return nullptr;
 }
 
 }  // namespace
@@ -33,9 +33,11 @@ std::vector<OutageInterval> DetectGnssOutages(const std::vector<GnssEpochRecord>
   // Scheduled outages end at the GNSS return, which may be later than the scheduled end.
   for (const OutageInterval& s : scheduled) {
     OutageInterval o = s;
-    o.cause = "scheduled";
+    o.cause = s.end_s > s.start_s ? "scheduled" : "none";
     if (!epochs.empty() && s.start_s <= epochs.back().t_s) {
-      o.end_s = std::max(s.end_s, NextUsable(epochs, s.end_s, options));
+      const GnssEpochRecord* back = NextUsable(epochs, s.end_s, options);
+      o.end_s = std::max(s.end_s, back != nullptr ? back->t_s : epochs.back().t_s);
+      if (back != nullptr) o.return_status = back->status;
     }
     out.push_back(o);
   }
@@ -58,13 +60,28 @@ std::vector<OutageInterval> DetectGnssOutages(const std::vector<GnssEpochRecord>
     const double start = epochs[i].t_s;
     const double end = j < epochs.size() ? epochs[j].t_s : epochs.back().t_s;
     if (end - start >= options.min_canopy_outage_s && !overlaps_scheduled(start, end)) {
-      out.push_back(OutageInterval{start, end, "canopy"});
+      const fusion::GnssStatus back =
+          j < epochs.size() ? epochs[j].status : fusion::GnssStatus::kNone;
+      out.push_back(OutageInterval{start, end, "canopy", back});
     }
     i = j;
   }
   std::sort(out.begin(), out.end(),
             [](const OutageInterval& a, const OutageInterval& b) { return a.start_s < b.start_s; });
   return out;
+}
+
+double RecoveryFloor(fusion::GnssStatus returning, const OutageOptions& options) {
+  switch (returning) {
+    case fusion::GnssStatus::kFloat:
+      return options.recovery_floor_float_m;
+    case fusion::GnssStatus::kSingle:
+      return options.recovery_floor_single_m;
+    case fusion::GnssStatus::kFixed:
+    case fusion::GnssStatus::kNone:
+      break;
+  }
+  return options.recovery_floor_fixed_m;
 }
 
 reports::OutageScore ScoreOutage(const OutageInterval& outage,
@@ -75,6 +92,8 @@ reports::OutageScore ScoreOutage(const OutageInterval& outage,
   s.start_s = outage.start_s;
   s.duration_s = outage.end_s - outage.start_s;
   s.cause = outage.cause;
+  s.return_status = fusion::ToString(outage.return_status);
+  s.recovery_scored = options.score_recovery && outage.cause != "none";
   const std::size_t n = std::min(t_s.size(), err_m.size());
 
   // Pre-outage RMSE and the recovery threshold.
@@ -87,18 +106,27 @@ reports::OutageScore ScoreOutage(const OutageInterval& outage,
     }
   }
   s.pre_rmse_m = count > 0 ? std::sqrt(sum_sq / count) : 0.0;
-  s.recovery_threshold_m = std::max(2.0 * s.pre_rmse_m, options.recovery_floor_m);
+  s.recovery_threshold_m =
+      std::max(2.0 * s.pre_rmse_m, RecoveryFloor(outage.return_status, options));
 
-  // Max error during the outage and the error at its end (last stamp <= end, else the first).
+  // Max error during the outage (at the stamp nearest its start when none lies inside) and the
+  // error at its end (last stamp <= end, else the first).
   std::size_t at_end = n;
+  std::size_t nearest = n;
+  bool inside = false;
   for (std::size_t k = 0; k < n; ++k) {
     if (t_s[k] >= outage.start_s && t_s[k] <= outage.end_s) {
-      s.max_error_m = std::max(s.max_error_m, err_m[k]);
+      s.max_error_m = inside ? std::max(s.max_error_m, err_m[k]) : err_m[k];
+      inside = true;
     }
     if (t_s[k] <= outage.end_s) at_end = k;
+    if (nearest == n || std::abs(t_s[k] - outage.start_s) < std::abs(t_s[nearest] - outage.start_s))
+      nearest = k;
   }
+  if (!inside && nearest < n) s.max_error_m = err_m[nearest];
   if (at_end == n && n > 0) at_end = 0;
   if (at_end < n) s.error_at_end_m = err_m[at_end];
+  if (!s.recovery_scored) return s;
 
   // Recovery: the first stamp >= end from which the error stays below the threshold for the
   // hold time, with data covering the whole hold.

@@ -12,30 +12,22 @@
 #include "harness/progress.h"
 #include "harness/run_images.h"
 #include "harness/scenario_loader.h"
+#include "harness/score.h"
 #include "reports/run_folder.h"
 
 namespace harness {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario) {
-  std::vector<OutageInterval> out;
-  for (const sim::GnssOutage& o : scenario.gnss.outages) {
-    if (o.duration_s <= 0.0) continue;
-    OutageInterval interval;
-    interval.start_s = o.start_s;
-    interval.end_s = o.start_s + o.duration_s;
-    interval.cause = "scheduled";
-    out.push_back(interval);
-  }
-  return out;
-}
-
-}  // namespace
-
 std::string GitCommit() { return GLIO_GIT_COMMIT; }
+
+bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks) {
+  const std::string prefix = mode + ": ";
+  for (const std::string& f : failed_checks) {
+    if (f.compare(0, prefix.size(), prefix) == 0) return true;
+  }
+  return false;
+}
 
 nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& f,
                                   const std::vector<fusion::ScanRecord>& records) {
@@ -83,12 +75,13 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
     if (!ok)
       failed->push_back(fmt::format("{}: {} = {:.4g} exceeds {:.4g}", mode, key, value, limit));
   };
+  // The headline ATE: anchored for modes that use GNSS, aligned for the others.
   if (expect.ate_trans_rmse_m_max >= 0.0) {
-    const double v = report.ate.trans_m.rmse;
+    const double v = report.Headline().trans_m.rmse;
     check("ate_trans_rmse_m_max", expect.ate_trans_rmse_m_max, v, v <= expect.ate_trans_rmse_m_max);
   }
   if (expect.ate_rot_rmse_deg_max >= 0.0) {
-    const double v = report.ate.rot_deg.rmse;
+    const double v = report.Headline().rot_deg.rmse;
     check("ate_rot_rmse_deg_max", expect.ate_rot_rmse_deg_max, v, v <= expect.ate_rot_rmse_deg_max);
   }
   if (expect.row_switches_max >= 0) {
@@ -103,11 +96,12 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
           worst <= expect.outage_max_error_m_max);
   }
   if (expect.recovery_s_max >= 0.0) {
-    // Canopy outages at the run's end cannot recover within it: only scheduled ones count.
+    // Canopy outages at the run's end cannot recover within it: only scheduled ones count, and
+    // only where recovery is scored (modes that use GNSS).
     double worst = 0.0;
     bool never = false;
     for (const reports::OutageScore& o : report.gnss_outages) {
-      if (o.cause != "scheduled") continue;
+      if (o.cause != "scheduled" || !o.recovery_scored) continue;
       if (!o.recovery_s) {
         never = true;
       } else {
@@ -118,35 +112,6 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
           !never && worst <= expect.recovery_s_max);
   }
   return j;
-}
-
-std::string FormatSummaryTable(const reports::RunReport& report) {
-  std::string out =
-      fmt::format("{:<5} {:>10} {:>9} {:>10} {:>9} {:>6} {:>9} {:>9} {:>8}\n", "mode", "ATE m",
-                  "ATE deg", "RPE m/1m", "drift %", "rows", "outage m", "recov s", "scan ms");
-  for (const auto& [mode, r] : report.runs) {
-    double outage_max = 0.0;
-    double recovery = 0.0;
-    bool never = false;
-    for (const reports::OutageScore& o : r.gnss_outages) {
-      outage_max = std::max(outage_max, o.max_error_m);
-      if (o.recovery_s) {
-        recovery = std::max(recovery, *o.recovery_s);
-      } else {
-        never = true;
-      }
-    }
-    out +=
-        fmt::format("{:<5} {:>10.4f} {:>9.3f} {:>10.4f} {:>9.3f} {:>6} {:>9} {:>9} {:>8.2f}\n",
-                    mode, r.ate.trans_m.rmse, r.ate.rot_deg.rmse, r.rpe.trans_m.rmse,
-                    r.drift_pct_per_100m, r.row_switches.count,
-                    r.gnss_outages.empty() ? std::string("-") : fmt::format("{:.3f}", outage_max),
-                    r.gnss_outages.empty() ? std::string("-")
-                    : never                ? std::string("never")
-                                           : fmt::format("{:.2f}", recovery),
-                    r.timing.scan_ms_median);
-  }
-  return out;
 }
 
 RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
@@ -201,10 +166,11 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   // The scenario's own thresholds.
   report.expect = nlohmann::ordered_json::object();
-  for (const auto& [mode, r] : report.runs) {
+  for (auto& [mode, r] : report.runs) {
     nlohmann::ordered_json checks =
         CheckExpect(mode, scenario.expect.For(mode), r, &outcome.failed_checks);
     if (!checks.empty()) report.expect[mode] = checks;
+    r.passed = !ModeFailed(mode, outcome.failed_checks);
   }
   report.passed = outcome.failed_checks.empty();
 

@@ -12,10 +12,10 @@
 namespace harness {
 
 struct RunOptions {
-  std::string out_dir;                 // run folder (created)
-  std::vector<std::string> modes;      // empty: the scenario's run.modes
-  bool quiet = false;                  // no progress bar and summary table
-  bool images = true;                  // scene.png (the OSMesa render) and the orchard underlay
+  std::string out_dir;             // run folder (created)
+  std::vector<std::string> modes;  // empty: the scenario's run.modes
+  bool quiet = false;              // no progress bar and summary table
+  bool images = true;              // scene.png (the OSMesa render) and the orchard underlay
 };
 
 struct RunOutcome {
@@ -30,12 +30,18 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options);
 
 // Checks one mode's report against the scenario's thresholds for that mode; appends a message
 // per missed threshold and returns the thresholds as JSON (with the measured values).
-nlohmann::ordered_json CheckExpect(const std::string& mode, const Expect& expect,
+nlohmann::ordered_json CheckExpect(const std::string& mode,
+                                   const Expect& expect,
                                    const reports::ModeReport& report,
                                    std::vector<std::string>* failed);
 
-// The short table printed at the end of a run.
+// The short table printed at the end of a run (harness/run_table.cc): per mode the anchored and
+// the aligned ATE (the headline marked *), RPE, drift, rows, outages and the mode's verdict, then
+// one line per ill-conditioned alignment.
 std::string FormatSummaryTable(const reports::RunReport& report);
+
+// True when a failed check names `mode` ("mode: ..." as CheckExpect and the fault checks write).
+bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks);
 
 // The "faults" block of a mode's report: the core's fault counters and the rho fallbacks.
 nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& faults,

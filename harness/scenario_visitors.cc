@@ -201,6 +201,37 @@ void SetVisitor::Check(const std::string& error) const {
   throw InputError("--set " + key_ + (is_range ? " " : ": ") + error);
 }
 
+std::vector<SetVisitor::ListItem> SetVisitor::ParseListValue(const std::string& path,
+                                                             std::size_t* elements) const {
+  const std::string usage =
+      ": expected a list of maps, e.g. --set " + path + "=[] (clear) or --set '" + path +
+      "=[{key: value}]' (replace), or one element's key (--set " + path + ".0.<key>=VALUE)";
+  YAML::Node node;
+  try {
+    node = YAML::Load(value_);
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + key_ + usage + "; got '" + value_ + "' (" + e.msg + ")");
+  }
+  if (!node.IsSequence()) throw InputError("--set " + key_ + usage + "; got '" + value_ + "'");
+  std::vector<ListItem> items;
+  *elements = node.size();
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node element = node[i];
+    if (!element.IsMap()) {
+      throw InputError("--set " + key_ + ": element " + std::to_string(i) +
+                       " must be a map of keys ({key: value, ...})");
+    }
+    for (const auto& kv : element) {
+      if (!kv.first.IsScalar() || !kv.second.IsScalar()) {
+        throw InputError("--set " + key_ + ": element " + std::to_string(i) +
+                         ": expected key: value with a plain value");
+      }
+      items.push_back({i, kv.first.Scalar(), kv.second.Scalar()});
+    }
+  }
+  return items;
+}
+
 std::size_t SetVisitor::ListIndex(const std::string& path, std::size_t size) const {
   const std::string rest = key_.substr(path.size() + 1);
   const std::size_t dot = rest.find('.');

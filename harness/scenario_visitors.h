@@ -118,7 +118,8 @@ class YamlReadVisitor {
 };
 
 // Applies one "--set key.path=value" to a config struct: VisitFields(config, setter);
-// setter.Finish(all_keys). In a list, index == size appends an element with defaults.
+// setter.Finish(all_keys). In a list, index == size appends an element with defaults; the list
+// itself takes a YAML list of maps: --set gnss.outages=[] clears it.
 class SetVisitor {
  public:
   SetVisitor(const std::string& assignment, KeyOrigins* origins);
@@ -173,7 +174,8 @@ class SetVisitor {
   void List(const char* name, std::vector<Elem>* list, F&& visit) {
     const std::string path = prefix_ + name;
     if (key_ == path) {
-      Check("is a list: set a key of one element, e.g. --set " + path + ".0.<key>=VALUE");
+      ReplaceList(path, list, visit);
+      return;
     }
     if (key_.compare(0, path.size() + 1, path + ".") != 0) return;
     const std::size_t index = ListIndex(path, list->size());
@@ -185,6 +187,44 @@ class SetVisitor {
   }
 
  private:
+  // One key of one element of a list value: element index, key path inside it, value.
+  struct ListItem {
+    std::size_t element = 0;
+    std::string key;
+    std::string value;
+  };
+
+  // --set path=[] clears the list; --set 'path=[{k: v, ...}, ...]' replaces it, each element
+  // starting from defaults and taking its keys as --set path.N.k=v would.
+  template <class Elem, class F>
+  void ReplaceList(const std::string& path, std::vector<Elem>* list, F&& visit) {
+    std::size_t elements = 0;
+    const std::vector<ListItem> items = ParseListValue(path, &elements);
+    list->clear();
+    list->resize(elements);
+    const std::string key = key_;
+    const std::string value = value_;
+    const std::string saved = prefix_;
+    for (const ListItem& item : items) {
+      key_ = path + "." + std::to_string(item.element) + "." + item.key;
+      value_ = item.value;
+      applied_ = false;
+      prefix_ = path + "." + std::to_string(item.element) + ".";
+      visit((*list)[item.element]);
+      if (!applied_) {
+        throw InputError("--set " + assignment_ + ": element " + std::to_string(item.element) +
+                         " has an unknown key '" + item.key + "'");
+      }
+    }
+    key_ = key;
+    value_ = value;
+    prefix_ = saved;
+    applied_ = true;
+    (*origins_)[key_] = "--set " + assignment_;
+  }
+
+  // Parses value_ as a YAML list of maps (flow style); throws InputError naming the key.
+  std::vector<ListItem> ParseListValue(const std::string& path, std::size_t* elements) const;
   bool Matches(const char* name);
   std::size_t ListIndex(const std::string& path, std::size_t size) const;
   void Check(const std::string& error) const;  // throws unless error is empty

@@ -16,7 +16,10 @@ namespace harness {
 
 namespace fs = std::filesystem;
 
-int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const std::string& title) {
+SweepSummary WriteSweepReport(const SweepPlan& plan,
+                              const std::string& out_dir,
+                              const std::string& title) {
+  SweepSummary summary;
   std::vector<reports::SweepRow> rows;
   reports::SweepPlot plot;
   plot.title = "sweep " + title;
@@ -32,14 +35,23 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
       row.values = run.sets;
       row.seed = run.seed;
       row.mode = mode;
+      row.headline = r.headline;
+      row.ate_anchored_trans_rmse_m = r.ate_anchored.trans_m.rmse;
+      row.ate_anchored_rot_rmse_deg = r.ate_anchored.rot_deg.rmse;
+      row.align = r.align;
       row.ate_trans_rmse_m = r.ate.trans_m.rmse;
       row.ate_rot_rmse_deg = r.ate.rot_deg.rmse;
+      row.alignment_ill_conditioned = r.alignment.ill_conditioned;
       row.row_switches = r.row_switches.count;
       for (const reports::OutageScore& o : r.gnss_outages) {
         row.max_outage_error_m = std::max(row.max_outage_error_m, o.max_error_m);
       }
-      if (!r.gnss_outages.empty()) row.recovery_s = r.gnss_outages.front().recovery_s;
-      row.passed = report.passed;
+      if (!r.gnss_outages.empty()) {
+        row.recovery_s = r.gnss_outages.front().recovery_s;
+        row.recovery_scored = r.gnss_outages.front().recovery_scored;
+      }
+      row.passed = r.passed;  // the mode's own verdict, not the run's
+      if (!r.passed) summary.failed_modes.push_back(row.run_dir + " " + mode);
       rows.push_back(row);
       // The plot's x: the first axis' value when it is a number.
       if (!run.sets.empty()) {
@@ -51,8 +63,9 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
           p.mode = mode;
           p.x = x;
           p.max_error_m = row.max_outage_error_m;
-          p.recovery_s = row.recovery_s;
-          p.ate_rmse_m = row.ate_trans_rmse_m;
+          if (row.recovery_scored) p.recovery_s = row.recovery_s;
+          p.recovery_scored = row.recovery_scored;
+          p.ate_rmse_m = r.Headline().trans_m.rmse;
           plot.points.push_back(p);
         }
       }
@@ -69,7 +82,8 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
   }
   reports::WriteFileAtomic((fs::path(out_dir) / "index.html").string(),
                            reports::RenderSweepHtml(page));
-  return static_cast<int>(rows.size());
+  summary.rows = static_cast<int>(rows.size());
+  return summary;
 }
 
 CollectOutcome CollectSweep(const std::string& out_dir) {
@@ -91,7 +105,7 @@ CollectOutcome CollectSweep(const std::string& out_dir) {
                        ", but the sweep plans seed " + std::to_string(run.seed) + " for this run");
     }
   }
-  outcome.rows = WriteSweepReport(stored.plan, out_dir, stored.title);
+  outcome.summary = WriteSweepReport(stored.plan, out_dir, stored.title);
   return outcome;
 }
 

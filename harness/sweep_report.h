@@ -10,13 +10,21 @@
 
 namespace harness {
 
-// Returns the number of rows of sweep.csv.
-int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const std::string& title);
+struct SweepSummary {
+  int rows = 0;                           // of sweep.csv
+  std::vector<std::string> failed_modes;  // "runs/<name> <mode>" of each mode that missed a check
+};
+
+// Writes the files; the failed modes are those of sweep.csv's passed = 0 rows, so the terminal,
+// sweep.csv and index.html give one verdict per mode.
+SweepSummary WriteSweepReport(const SweepPlan& plan,
+                              const std::string& out_dir,
+                              const std::string& title);
 
 struct CollectOutcome {
   std::string title;
-  int total = 0;                     // runs of the plan
-  int rows = 0;                      // of sweep.csv
+  int total = 0;  // runs of the plan
+  SweepSummary summary;
   std::vector<std::string> missing;  // runs without a complete report.json
 };
 

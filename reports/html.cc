@@ -31,6 +31,82 @@ std::string Opt(const std::optional<double>& v, int decimals, const char* none) 
   return v ? Num(*v, decimals) : std::string(none);
 }
 
+// "n/a" where recovery is not scored, "never" where it did not happen.
+std::string Recovery(const std::optional<double>& v, bool scored) {
+  return scored ? Opt(v, 2, "never") : std::string("n/a");
+}
+
+// The headline figure in bold.
+std::string Headline(const std::string& text, bool headline) {
+  return headline ? "<b>" + text + "</b>" : text;
+}
+
+std::string WorstRecovery(const ModeReport& m) {
+  std::string worst = "&ndash;";
+  double worst_s = 0.0;
+  for (const OutageScore& o : m.gnss_outages) {
+    if (!o.recovery_scored) {
+      if (worst == "&ndash;") worst = "n/a";
+      continue;
+    }
+    if (!o.recovery_s) return "never";
+    worst_s = std::max(worst_s, *o.recovery_s);
+    worst = Num(worst_s, 2);
+  }
+  return worst;
+}
+
+// Summary table, one row per mode: anchored and aligned ATE side by side, the headline in bold,
+// an ill-conditioned alignment's rotation replaced by its warning.
+std::string RunSummaryTable(const RunReport& r) {
+  std::string h =
+      "<h2>Summary</h2>\n<table>\n<tr><th>mode</th><th>ATE anchored rmse [m]</th>"
+      "<th>ATE aligned rmse [m]</th><th>alignment</th><th>ATE max [m] (headline)</th>"
+      "<th>rot anchored rmse [&deg;]</th><th>rot aligned rmse [&deg;]</th><th>RPE rmse</th>"
+      "<th>RPE rot rmse [&deg;]</th><th>KITTI t [%]</th><th>KITTI r [&deg;/100 m]</th>"
+      "<th>drift [%/100 m]</th><th>row switches</th><th>row correct</th>"
+      "<th>lateral rmse [m]</th><th>outages</th><th>worst recovery [s]</th>"
+      "<th>scan median / p95 [ms]</th><th>real-time factor</th><th>local map max [MB]</th>"
+      "<th>keyframes (MB)</th><th>checks</th></tr>\n";
+  std::string warnings;
+  for (const auto& [mode, m] : r.runs) {
+    if (!m.failure.empty()) {
+      h += fmt::format("<tr><td>{}</td><td colspan=\"21\" class=\"fail\">FAILED: {}</td></tr>\n",
+                       HtmlEscape(mode), HtmlEscape(m.failure));
+      continue;
+    }
+    const bool anchored = m.headline == "anchored";
+    const std::string rot_aligned = m.alignment.ill_conditioned
+                                        ? std::string("<span class=\"fail\">ill-conditioned</span>")
+                                        : Headline(Num(m.ate.rot_deg.rmse, 3), !anchored);
+    if (m.alignment.ill_conditioned) {
+      warnings += fmt::format("<p class=\"fail\">warning: {}: {}</p>\n", HtmlEscape(mode),
+                              HtmlEscape(m.alignment.warning));
+    }
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{} (per {} {})</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{} ({} at headlands)</td><td>{:.1f} %</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{} / {}</td><td>{}</td><td>{}</td><td>{} ({})</td><td class=\"{}\">{}</td></tr>\n",
+        HtmlEscape(mode), Headline(Num(m.ate_anchored.trans_m.rmse, 3), anchored),
+        Headline(Num(m.ate.trans_m.rmse, 3), !anchored), HtmlEscape(m.align),
+        Num(m.Headline().trans_m.max, 3), Headline(Num(m.ate_anchored.rot_deg.rmse, 3), anchored),
+        rot_aligned, Num(m.rpe.trans_m.rmse, 3), Num(m.rpe.delta, 1), HtmlEscape(m.rpe.unit),
+        Num(m.rpe.rot_deg.rmse, 3), Opt(m.kitti.t_err_pct, 3, "&ndash;"),
+        Opt(m.kitti.r_err_deg_per_100m, 3, "&ndash;"), Num(m.drift_pct_per_100m, 3),
+        m.row_switches.count, m.row_switches.headland_count,
+        100.0 * m.row_switches.row_correct_fraction, Num(m.row_switches.lateral_err_m.rmse, 3),
+        m.gnss_outages.size(), WorstRecovery(m), Num(m.timing.scan_ms_median, 1),
+        Num(m.timing.scan_ms_p95, 1), Num(m.timing.realtime_factor, 2),
+        Num(m.memory.local_map_mb_max, 1), m.memory.keyframes, Num(m.memory.keyframe_map_mb, 1),
+        m.passed ? "pass" : "fail", m.passed ? "pass" : "FAIL");
+  }
+  h += "</table>\n<p class=\"meta\">bold: the headline figure (anchored ATE for modes that "
+       "use GNSS, aligned for the others). Anchored: no alignment, the estimate starts on the "
+       "truth.</p>\n";
+  return h + warnings;
+}
+
 std::string Head(const std::string& title) {
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -73,40 +149,7 @@ std::string RenderRunHtml(const RunPage& page) {
       HtmlEscape(r.scenario), r.seed, HtmlEscape(r.git), HtmlEscape(r.schema),
       r.passed ? "pass" : "fail", r.passed ? "passed" : "FAILED");
 
-  // Summary table, one row per mode.
-  h += "<h2>Summary</h2>\n<table>\n<tr><th>mode</th><th>ATE rmse [m]</th><th>ATE max [m]</th>"
-       "<th>ATE rot rmse [&deg;]</th><th>RPE rmse</th><th>RPE rot rmse [&deg;]</th>"
-       "<th>KITTI t [%]</th><th>KITTI r [&deg;/100 m]</th><th>drift [%/100 m]</th>"
-       "<th>row switches</th><th>row correct</th><th>lateral rmse [m]</th><th>outages</th>"
-       "<th>worst recovery [s]</th><th>scan median / p95 [ms]</th><th>real-time factor</th>"
-       "<th>local map max [MB]</th><th>keyframes (MB)</th></tr>\n";
-  for (const auto& [mode, m] : r.runs) {
-    std::string worst = m.gnss_outages.empty() ? "&ndash;" : "0.00";
-    double worst_s = 0.0;
-    for (const OutageScore& o : m.gnss_outages) {
-      if (!o.recovery_s) {
-        worst = "never";
-        break;
-      }
-      worst_s = std::max(worst_s, *o.recovery_s);
-      worst = Num(worst_s, 2);
-    }
-    h += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (per {} "
-        "{})</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{}</td><td>{} ({} at headlands)</td><td>{:.1f} %</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{} ({})</td></tr>\n",
-        HtmlEscape(mode), Num(m.ate.trans_m.rmse, 3), Num(m.ate.trans_m.max, 3),
-        Num(m.ate.rot_deg.rmse, 3), Num(m.rpe.trans_m.rmse, 3), Num(m.rpe.delta, 1),
-        HtmlEscape(m.rpe.unit), Num(m.rpe.rot_deg.rmse, 3), Opt(m.kitti.t_err_pct, 3, "&ndash;"),
-        Opt(m.kitti.r_err_deg_per_100m, 3, "&ndash;"), Num(m.drift_pct_per_100m, 3),
-        m.row_switches.count, m.row_switches.headland_count,
-        100.0 * m.row_switches.row_correct_fraction, Num(m.row_switches.lateral_err_m.rmse, 3),
-        m.gnss_outages.size(), worst, Num(m.timing.scan_ms_median, 1), Num(m.timing.scan_ms_p95, 1),
-        Num(m.timing.realtime_factor, 2), Num(m.memory.local_map_mb_max, 1), m.memory.keyframes,
-        Num(m.memory.keyframe_map_mb, 1));
-  }
-  h += "</table>\n";
+  h += RunSummaryTable(r);
 
   // Figures.
   h += "<h2>Figures</h2>\n";
@@ -117,15 +160,16 @@ std::string RenderRunHtml(const RunPage& page) {
   // Outages and row-switch events per mode.
   h += "<h2>GNSS outages</h2>\n<table>\n<tr><th>mode</th><th>cause</th><th>start [s]</th>"
        "<th>duration [s]</th><th>max error [m]</th><th>error at end [m]</th>"
-       "<th>threshold [m]</th><th>recovery [s]</th></tr>\n";
+       "<th>GNSS back as</th><th>threshold [m]</th><th>recovery [s]</th></tr>\n";
   for (const auto& [mode, m] : r.runs) {
     for (const OutageScore& o : m.gnss_outages) {
       h += fmt::format(
-          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td class=\"{}\">{}</td></tr>\n",
           HtmlEscape(mode), HtmlEscape(o.cause), Num(o.start_s, 1), Num(o.duration_s, 1),
-          Num(o.max_error_m, 3), Num(o.error_at_end_m, 3), Num(o.recovery_threshold_m, 3),
-          o.recovery_s ? "" : "fail", Opt(o.recovery_s, 2, "never"));
+          Num(o.max_error_m, 3), Num(o.error_at_end_m, 3), HtmlEscape(o.return_status),
+          Num(o.recovery_threshold_m, 3), o.recovery_s || !o.recovery_scored ? "" : "fail",
+          Recovery(o.recovery_s, o.recovery_scored));
     }
   }
   h += "</table>\n<h2>Row switches</h2>\n<table>\n<tr><th>mode</th><th>start [s]</th>"
@@ -161,15 +205,23 @@ std::string FormatSweepCsv(const std::vector<SweepRow>& rows) {
     for (const auto& [key, value] : rows.front().values) out += "," + key;
   }
   out +=
-      ",seed,mode,ate_trans_rmse_m,ate_rot_rmse_deg,row_switches,max_outage_error_m,"
-      "recovery_s,passed\n";
+      ",seed,mode,headline,ate_anchored_trans_rmse_m,ate_anchored_rot_rmse_deg,align,"
+      "ate_trans_rmse_m,ate_rot_rmse_deg,alignment_ill_conditioned,row_switches,"
+      "max_outage_error_m,recovery_s,passed\n";
   for (const SweepRow& r : rows) {
     out += r.run_dir;
     for (const auto& [key, value] : r.values) out += "," + value;
-    out += fmt::format(",{},{},{:.6f},{:.6f},{},{:.6f},{},{}\n", r.seed, r.mode, r.ate_trans_rmse_m,
-                       r.ate_rot_rmse_deg, r.row_switches, r.max_outage_error_m,
-                       r.recovery_s ? fmt::format("{:.3f}", *r.recovery_s) : std::string(),
-                       r.passed ? 1 : 0);
+    // recovery_s: empty when never recovered, "n/a" when not scored; the aligned rotation of
+    // an ill-conditioned alignment is left empty.
+    out += fmt::format(
+        ",{},{},{},{:.6f},{:.6f},{},{:.6f},{},{},{},{:.6f},{},{}\n", r.seed, r.mode, r.headline,
+        r.ate_anchored_trans_rmse_m, r.ate_anchored_rot_rmse_deg, r.align, r.ate_trans_rmse_m,
+        r.alignment_ill_conditioned ? std::string() : fmt::format("{:.6f}", r.ate_rot_rmse_deg),
+        r.alignment_ill_conditioned ? 1 : 0, r.row_switches, r.max_outage_error_m,
+        !r.recovery_scored ? std::string("n/a")
+        : r.recovery_s     ? fmt::format("{:.3f}", *r.recovery_s)
+                           : std::string(),
+        r.passed ? 1 : 0);
   }
   return out;
 }
@@ -188,17 +240,22 @@ std::string RenderSweepHtml(const SweepPage& page) {
       h += "<th>" + HtmlEscape(key) + "</th>";
     }
   }
-  h += "<th>seed</th><th>mode</th><th>ATE rmse [m]</th><th>ATE rot rmse [&deg;]</th>"
+  h += "<th>seed</th><th>mode</th><th>ATE anchored rmse [m]</th><th>ATE aligned rmse [m]</th>"
+       "<th>alignment</th><th>rot anchored rmse [&deg;]</th><th>rot aligned rmse [&deg;]</th>"
        "<th>row switches</th><th>max outage error [m]</th><th>recovery [s]</th>"
        "<th>checks</th></tr>\n";
   for (const SweepRow& r : page.rows) {
     h += fmt::format("<tr><td><a href=\"{0}/index.html\">{0}</a></td>", HtmlEscape(r.run_dir));
     for (const auto& [key, value] : r.values) h += "<td>" + HtmlEscape(value) + "</td>";
     h += fmt::format(
-        "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td class=\"{}\">{}</td></tr>\n",
-        r.seed, HtmlEscape(r.mode), Num(r.ate_trans_rmse_m, 3), Num(r.ate_rot_rmse_deg, 3),
-        r.row_switches, Num(r.max_outage_error_m, 3), Opt(r.recovery_s, 2, "never"),
+        "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td><td>{}</td><td class=\"{}\">{}</td></tr>\n",
+        r.seed, HtmlEscape(r.mode),
+        Headline(Num(r.ate_anchored_trans_rmse_m, 3), r.headline == "anchored"),
+        Headline(Num(r.ate_trans_rmse_m, 3), r.headline != "anchored"), HtmlEscape(r.align),
+        Num(r.ate_anchored_rot_rmse_deg, 3),
+        r.alignment_ill_conditioned ? std::string("ill-conditioned") : Num(r.ate_rot_rmse_deg, 3),
+        r.row_switches, Num(r.max_outage_error_m, 3), Recovery(r.recovery_s, r.recovery_scored),
         r.passed ? "pass" : "fail", r.passed ? "pass" : "FAIL");
   }
   h += "</table>\n</body></html>\n";

@@ -27,12 +27,18 @@ struct SweepRow {
   std::vector<std::pair<std::string, std::string>> values;  // key=value of the varied keys
   std::uint64_t seed = 0;
   std::string mode;
-  double ate_trans_rmse_m = 0.0;
-  double ate_rot_rmse_deg = 0.0;
+  std::string headline = "aligned";  // which ATE is the mode's headline: anchored | aligned
+  double ate_anchored_trans_rmse_m = 0.0;
+  double ate_anchored_rot_rmse_deg = 0.0;
+  std::string align = "se3";
+  double ate_trans_rmse_m = 0.0;  // aligned
+  double ate_rot_rmse_deg = 0.0;  // aligned (not meaningful when alignment_ill_conditioned)
+  bool alignment_ill_conditioned = false;
   int row_switches = 0;
   double max_outage_error_m = 0.0;
   std::optional<double> recovery_s;  // of the first outage
-  bool passed = true;
+  bool recovery_scored = true;       // false: the mode uses no GNSS (or no outage): "n/a"
+  bool passed = true;                // this mode's checks
 };
 
 struct SweepPage {

@@ -366,6 +366,7 @@ Canvas RenderSweep(const SweepPlot& plot) {
       for (const auto& [x, pts] : groups[modes[k]]) {
         std::vector<double> v;
         for (const SweepPoint* p : pts) {
+          if (rec && !p->recovery_scored) continue;
           if (rec && !p->recovery_s) {
             const Eigen::Vector2d top = ax.P(x, ax.y_max);
             canvas.DrawLine(top + Eigen::Vector2d(-5, 2), top + Eigen::Vector2d(5, 12), c, 2.5);

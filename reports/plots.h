@@ -55,8 +55,9 @@ struct SweepPoint {
   std::string mode;
   double x = 0.0;
   double max_error_m = 0.0;
-  std::optional<double> recovery_s;  // null: never recovered
-  double ate_rmse_m = 0.0;
+  std::optional<double> recovery_s;  // null: never recovered (when scored)
+  double ate_rmse_m = 0.0;           // the mode's headline ATE
+  bool recovery_scored = true;       // false: not drawn in the recovery panel (no GNSS)
 };
 
 struct SweepPlot {

@@ -80,11 +80,34 @@ Stats StatsFromJson(const Json& j, const std::string& where, const std::string& 
   return s;
 }
 
+AlignmentBlock AlignmentFromJson(const Json& j, const std::string& where, const std::string& p) {
+  AlignmentBlock b;
+  const Json& d = At(j, "singular_values", where, p);
+  if (!d.is_array()) Fail(where, p + "singular_values", "a list of numbers");
+  for (const Json& v : d) {
+    if (!v.is_number()) Fail(where, p + "singular_values", "a list of numbers");
+    b.singular_values.push_back(v.get<double>());
+  }
+  b.spread_ratio = GetNum(j, "spread_ratio", where, p);
+  b.ill_conditioned = GetBool(j, "ill_conditioned", where, p);
+  b.warning = GetStr(j, "warning", where, p);
+  return b;
+}
+
 ModeReport ModeFromJson(const Json& j, const std::string& where, const std::string& p) {
   ModeReport m;
   const Json& ate = At(j, "ate", where, p);
   m.ate.trans_m = StatsFromJson(At(ate, "trans", where, p + "ate."), where, p + "ate.trans.");
   m.ate.rot_deg = StatsFromJson(At(ate, "rot_deg", where, p + "ate."), where, p + "ate.rot_deg.");
+  if (j.contains("ate_anchored")) {  // reports before anchored ATE have none
+    const Json& an = At(j, "ate_anchored", where, p);
+    const std::string ap = p + "ate_anchored.";
+    m.ate_anchored.trans_m = StatsFromJson(At(an, "trans", where, ap), where, ap + "trans.");
+    m.ate_anchored.rot_deg = StatsFromJson(At(an, "rot_deg", where, ap), where, ap + "rot_deg.");
+    m.align = GetStr(j, "align", where, p);
+    m.headline = GetStr(j, "headline", where, p);
+    m.alignment = AlignmentFromJson(At(j, "alignment", where, p), where, p + "alignment.");
+  }
   const Json& rpe = At(j, "rpe", where, p);
   m.rpe.trans_m = StatsFromJson(At(rpe, "trans", where, p + "rpe."), where, p + "rpe.trans.");
   m.rpe.rot_deg = StatsFromJson(At(rpe, "rot_deg", where, p + "rpe."), where, p + "rpe.rot_deg.");
@@ -128,6 +151,10 @@ ModeReport ModeFromJson(const Json& j, const std::string& where, const std::stri
     s.cause = GetStr(o, "cause", where, op);
     s.pre_rmse_m = GetNum(o, "pre_rmse_m", where, op);
     s.recovery_threshold_m = GetNum(o, "recovery_threshold_m", where, op);
+    if (o.contains("return_status")) {
+      s.return_status = GetStr(o, "return_status", where, op);
+      s.recovery_scored = GetBool(o, "recovery_scored", where, op);
+    }
     m.gnss_outages.push_back(s);
   }
 
@@ -164,6 +191,8 @@ ModeReport ModeFromJson(const Json& j, const std::string& where, const std::stri
   const Json& faults = At(j, "faults", where, p);
   m.faults = faults;
   if (j.contains("matched_poses")) m.matched_poses = GetInt(j, "matched_poses", where, p);
+  if (j.contains("passed")) m.passed = GetBool(j, "passed", where, p);
+  if (j.contains("failure")) m.failure = GetStr(j, "failure", where, p);
   return m;
 }
 
@@ -212,9 +241,23 @@ Json ToJson(const KittiBlock& b) {
   return j;
 }
 
+Json ToJson(const AlignmentBlock& b) {
+  Json j;
+  j["singular_values"] = Json::array();
+  for (const double v : b.singular_values) j["singular_values"].push_back(Num(v));
+  j["spread_ratio"] = Num(b.spread_ratio);
+  j["ill_conditioned"] = b.ill_conditioned;
+  j["warning"] = b.warning;
+  return j;
+}
+
 Json ToJson(const ModeReport& m) {
   Json j;
+  j["headline"] = m.headline;
+  j["ate_anchored"] = ToJson(m.ate_anchored);
+  j["align"] = m.align;
   j["ate"] = ToJson(m.ate);
+  j["alignment"] = ToJson(m.alignment);
   j["rpe"] = ToJson(m.rpe);
   j["kitti"] = ToJson(m.kitti);
   j["drift_pct_per_100m"] = Num(m.drift_pct_per_100m);
@@ -247,6 +290,8 @@ Json ToJson(const ModeReport& m) {
     oj["cause"] = o.cause;
     oj["pre_rmse_m"] = Num(o.pre_rmse_m);
     oj["recovery_threshold_m"] = Num(o.recovery_threshold_m);
+    oj["return_status"] = o.return_status;
+    oj["recovery_scored"] = o.recovery_scored;
     j["gnss_outages"].push_back(oj);
   }
 
@@ -276,6 +321,8 @@ Json ToJson(const ModeReport& m) {
   j["memory"] = mem;
   j["faults"] = m.faults;
   j["matched_poses"] = m.matched_poses;
+  j["passed"] = m.passed;
+  if (!m.failure.empty()) j["failure"] = m.failure;
   return j;
 }
 

@@ -46,6 +46,15 @@ struct KittiBlock {
   int segments = 0;
 };
 
+// How well the matched positions determined the alignment's rotation (harness/metrics_align.h).
+// JSON: {"singular_values", "spread_ratio", "ill_conditioned", "warning"}.
+struct AlignmentBlock {
+  std::vector<double> singular_values;  // of the alignment's cross-covariance, m^2, descending
+  double spread_ratio = 1.0;            // sqrt(d1 / d0) (se3/sim3), 1 otherwise
+  bool ill_conditioned = false;
+  std::string warning;  // empty when well conditioned
+};
+
 // A period of >= 0.5 s in the rows during which the estimate is nearer another lane's centre
 // line than the truth's lane.
 struct RowSwitchEvent {
@@ -71,10 +80,12 @@ struct OutageScore {
   double duration_s = 0.0;
   double max_error_m = 0.0;            // max translation error during the outage
   double error_at_end_m = 0.0;         // at GNSS return
-  std::optional<double> recovery_s;    // null: never recovered (a failure)
-  std::string cause = "scheduled";     // "scheduled" | "canopy"
+  std::optional<double> recovery_s;    // null: never recovered (a failure when scored)
+  std::string cause = "scheduled";     // "scheduled" | "canopy" | "none" (a 0 s outage)
   double pre_rmse_m = 0.0;             // RMSE over the window before the outage
-  double recovery_threshold_m = 0.10;  // max(2 * pre_rmse_m, 0.10 m)
+  double recovery_threshold_m = 0.10;  // max(2 * pre_rmse_m, floor of return_status)
+  std::string return_status = "none";  // the receiver state of the first usable fix after it
+  bool recovery_scored = true;         // false: the mode uses no GNSS, or there was no outage
 };
 
 // GNSS epochs by receiver state, and the fusion core's health-check decisions.
@@ -109,7 +120,11 @@ struct MemoryBlock {
 
 // Everything measured for one fusion mode of a run.
 struct ModeReport {
-  AteBlock ate;
+  AteBlock ate;           // after the `align` alignment
+  AteBlock ate_anchored;  // no alignment: the estimate starts on the truth
+  std::string align = "se3";
+  AlignmentBlock alignment;
+  std::string headline = "aligned";  // "anchored" for modes that use GNSS, else "aligned"
   RpeBlock rpe;
   KittiBlock kitti;
   double drift_pct_per_100m = 0.0;
@@ -120,6 +135,11 @@ struct ModeReport {
   MemoryBlock memory;
   nlohmann::ordered_json faults = nlohmann::ordered_json::object();
   int matched_poses = 0;  // associated truth/estimate pairs the metrics used
+  bool passed = true;     // this mode met every check of the scenario for it
+  std::string failure;    // non-empty: the estimator failed (why); no figures were measured
+
+  // The headline ATE: ate_anchored or ate.
+  const AteBlock& Headline() const { return headline == "anchored" ? ate_anchored : ate; }
 };
 
 struct RunReport {
@@ -140,6 +160,7 @@ nlohmann::ordered_json ToJson(const Stats& s);
 nlohmann::ordered_json ToJson(const AteBlock& b);
 nlohmann::ordered_json ToJson(const RpeBlock& b);
 nlohmann::ordered_json ToJson(const KittiBlock& b);
+nlohmann::ordered_json ToJson(const AlignmentBlock& b);
 nlohmann::ordered_json ToJson(const ModeReport& m);
 nlohmann::ordered_json ToJson(const RunReport& r);
 

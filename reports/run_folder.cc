@@ -79,10 +79,10 @@ void WriteRunFolder(const std::string& dir, const RunFolder& run, const worlds::
   // estimates of a previous run into the same folder (another mode set): est*.tum not written
   // now would stand beside the new report as if they belonged to it.
   fs::remove(Join(dir, "report.json"), ec);
+  // Named by the report's mode count, as ReadRunFolder reads them (a failed mode has no file).
+  const std::size_t modes = std::max(run.report.runs.size(), run.estimates.size());
   std::vector<std::string> keep;
-  for (const auto& [mode, est] : run.estimates) {
-    keep.push_back(EstimateFileName(mode, run.estimates.size()));
-  }
+  for (const auto& [mode, est] : run.estimates) keep.push_back(EstimateFileName(mode, modes));
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     const bool estimate = name.rfind("est", 0) == 0 && entry.path().extension() == ".tum";
@@ -92,7 +92,7 @@ void WriteRunFolder(const std::string& dir, const RunFolder& run, const worlds::
   }
   WriteTum(Join(dir, "gt.tum"), run.truth);
   for (const auto& [mode, est] : run.estimates) {
-    WriteTum(Join(dir, EstimateFileName(mode, run.estimates.size())), est);
+    WriteTum(Join(dir, EstimateFileName(mode, modes)), est);
   }
   Trajectory healthy;
   for (const GnssPoint& g : run.gnss) {

@@ -49,8 +49,16 @@ void WriteFiles() {
 
 TEST(EvalCli, TableAndJsonOfAKnownCase) {
   WriteFiles();
-  const Result r = RunEval(Tmp("gt.tum") + " " + Tmp("est.tum") + " --json " + Tmp("out.json"));
+  const Result r = RunEval(Tmp("gt.tum") + " " + Tmp("est.tum") + " --align se3 --rpe-delta 1 " +
+                           "--rpe-unit m --json " + Tmp("out.json"));
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("evo_ape tum " + Tmp("gt.tum") + " " + Tmp("est.tum") + " -a\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("evo_rpe tum " + Tmp("gt.tum") + " " + Tmp("est.tum") +
+                          " --delta 1 --delta_unit m -a --pose_relation angle_deg"),
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("ATE trans [m]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("KITTI"), std::string::npos);
   std::ifstream in(Tmp("out.json"));
@@ -63,11 +71,21 @@ TEST(EvalCli, TableAndJsonOfAKnownCase) {
   EXPECT_EQ(j["rpe"]["unit"], "m");
   EXPECT_TRUE(j["kitti"]["t_err_pct"].is_null());  // 20 m path: no 100 m segment
 
-  const Result none =
-      RunEval(Tmp("gt.tum") + " " + Tmp("est.tum") + " --align none --json " + Tmp("none.json"));
+  // No options: evo's defaults (evo_ape aligns nothing, evo_rpe pairs consecutive frames).
+  const Result none = RunEval(Tmp("gt.tum") + " " + Tmp("est.tum") + " --json " + Tmp("none.json"));
   ASSERT_EQ(none.code, 0) << none.output;
+  EXPECT_NE(none.output.find("  evo_ape tum " + Tmp("gt.tum") + " " + Tmp("est.tum") + "\n"),
+            std::string::npos)
+      << none.output;
+  EXPECT_NE(none.output.find("  evo_rpe tum " + Tmp("gt.tum") + " " + Tmp("est.tum") + "\n"),
+            std::string::npos)
+      << none.output;
   std::ifstream in2(Tmp("none.json"));
   const nlohmann::json jn = nlohmann::json::parse(in2);
+  EXPECT_EQ(jn["align"], "none");
+  EXPECT_EQ(jn["rpe"]["unit"], "f");
+  EXPECT_EQ(jn["rpe"]["delta"], 1.0);
+  EXPECT_EQ(jn["rpe"]["trans"]["n"], 200);  // 201 poses: 200 consecutive pairs
   EXPECT_NEAR(jn["ate"]["trans"]["median"].get<double>(), 5.0, 2e-3);
   EXPECT_NEAR(jn["ate"]["rot_deg"]["max"].get<double>(), 0.0, 1e-9);  // q and -q agree
 }

@@ -182,3 +182,34 @@ TEST(ScenarioLoader, DurationTooShortToScoreIsRejectedAtLoad) {
 }
 
 }  // namespace
+
+TEST(ScenarioLoader, SetClearsAndReplacesAList) {
+  const std::string yaml = "gnss:\n  outages:\n    - {start_s: 30, duration_s: 60}\n";
+  const harness::Scenario cleared =
+      LoadScenarioText(yaml, "t.yaml", "t", {"gnss.outages=[]"}, std::nullopt);
+  EXPECT_TRUE(cleared.gnss.outages.empty());
+  const harness::Scenario replaced = LoadScenarioText(
+      yaml, "t.yaml", "t",
+      {"gnss.outages=[{start_s: 5, duration_s: 2}, {start_s: 20}]", "gnss.outages.1.duration_s=7"},
+      std::nullopt);
+  ASSERT_EQ(replaced.gnss.outages.size(), 2u);
+  EXPECT_DOUBLE_EQ(replaced.gnss.outages[0].start_s, 5.0);
+  EXPECT_DOUBLE_EQ(replaced.gnss.outages[0].duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(replaced.gnss.outages[1].start_s, 20.0);
+  EXPECT_DOUBLE_EQ(replaced.gnss.outages[1].duration_s, 7.0);
+  const harness::Scenario no_faults =
+      LoadScenarioText("faults:\n  - {kind: imu_gap, start_s: 3, duration_s: 1}\n", "t.yaml", "t",
+                       {"faults=[]"}, std::nullopt);
+  EXPECT_TRUE(no_faults.faults.empty());
+
+  EXPECT_EQ(ErrorOf(yaml, {"gnss.outages=[{start_s: 5, lenght_s: 2}]"}),
+            "--set gnss.outages=[{start_s: 5, lenght_s: 2}]: element 0 has an unknown key "
+            "'lenght_s'");
+  EXPECT_EQ(ErrorOf(yaml, {"gnss.outages=none"})
+                .rfind("--set gnss.outages: expected a list of "
+                       "maps, e.g. --set gnss.outages=[] (clear)",
+                       0),
+            0u);
+  EXPECT_EQ(ErrorOf(yaml, {"gnss.outages=[{start_s: x}]"}),
+            "--set gnss.outages.0.start_s: expected a number, got 'x'");
+}

@@ -199,9 +199,17 @@ TEST(Html, EscapesAndSweepCsv) {
   r.mode = "glio";
   const std::string csv = FormatSweepCsv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "run_dir,gnss.outages.0.duration_s,seed,mode,ate_trans_rmse_m,ate_rot_rmse_deg,"
-            "row_switches,max_outage_error_m,recovery_s,passed");
+            "run_dir,gnss.outages.0.duration_s,seed,mode,headline,ate_anchored_trans_rmse_m,"
+            "ate_anchored_rot_rmse_deg,align,ate_trans_rmse_m,ate_rot_rmse_deg,"
+            "alignment_ill_conditioned,row_switches,max_outage_error_m,recovery_s,passed");
   EXPECT_NE(csv.find("d0,60,0,glio,"), std::string::npos);
+  // Recovery not scored (a mode without GNSS) is n/a, never "never" (an empty cell); the
+  // rotation of an ill-conditioned alignment is left empty; the verdict is the mode's.
+  r.recovery_scored = false;
+  r.alignment_ill_conditioned = true;
+  r.passed = false;
+  const std::string lio = FormatSweepCsv({r});
+  EXPECT_NE(lio.find(",0.000000,,1,0,0.000000,n/a,0\n"), std::string::npos) << lio;
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+// What a mode (a built-in fusion mode or an external estimator) uses, looked up by its name, so
+// the scoring stays generic over the mode list: recovery after a GNSS outage is scored only for
+// modes that use GNSS, anchored ATE is their headline, and posyaw alignment is the default for
+// modes that use an IMU (gravity makes roll and pitch observable; only yaw and position drift).
+#pragma once
+
+#include <string>
+
+#include "harness/metrics_align.h"
+
+namespace harness {
+
+struct ModeTraits {
+  bool uses_gnss = true;
+  bool uses_imu = true;
+};
+
+// glio and gnss use GNSS and the IMU, lio the IMU, lo neither. Any other name (an external
+// estimator) is taken to use both: its recovery is scored and its headline is anchored.
+inline ModeTraits TraitsOf(const std::string& mode) {
+  if (mode == "lio") return {false, true};
+  if (mode == "lo") return {false, false};
+  return {true, true};
+}
+
+// posyaw for modes with an IMU, se3 otherwise (evo's -a for LiDAR-only odometry).
+inline AlignMode DefaultAlignment(const ModeTraits& traits) {
+  return traits.uses_imu ? AlignMode::kPosYaw : AlignMode::kSe3;
+}
+
+}  // namespace harness
