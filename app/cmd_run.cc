@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app/cli_common.h"
+#include "harness/external.h"
 #include "harness/loop.h"
 #include "harness/progress.h"
 #include "harness/run.h"
@@ -29,7 +30,39 @@ struct RunArgs {
   bool quiet = false;
   bool no_images = false;
   int threads = 0;
+  std::vector<std::string> externals;  // NAME=CMD
+  std::string external_format = "kitti";
+  double external_time_limit_s = 600.0;
 };
+
+// Runs the --external commands on the recorded run and adds them to the folder; prints what
+// each did and the table with them. Returns the number that failed.
+int RunExternals(const RunArgs& args, const harness::Scenario& scenario, const std::string& out) {
+  std::vector<harness::ExternalEstimator> estimators;
+  for (const std::string& spec : args.externals) estimators.push_back(harness::ParseExternal(spec));
+  if (estimators.empty()) return 0;
+  harness::ExternalOptions options;
+  options.dataset_format = args.external_format;
+  options.time_limit_s = args.external_time_limit_s;
+  if (!args.quiet)
+    std::printf("recording the run for %zu external estimator(s)\n", estimators.size());
+  const std::vector<harness::ExternalResult> results =
+      harness::RunExternalEstimators(scenario, out, estimators, options);
+  int failed = 0;
+  for (const harness::ExternalResult& r : results) {
+    if (!r.failure.empty()) {
+      ++failed;
+      std::printf("FAILED %s: %s\n", r.name.c_str(), r.failure.c_str());
+    } else if (!args.quiet) {
+      std::printf("%s: exit 0 in %.1f s, scored\n", r.name.c_str(), r.wall_s);
+    }
+  }
+  if (!args.quiet) {
+    std::fputs(harness::FormatSummaryTable(reports::ReadRunReport(out + "/report.json")).c_str(),
+               stdout);
+  }
+  return failed;
+}
 
 std::vector<std::string> ModesOf(const std::string& mode, const harness::Scenario& scenario) {
   if (mode.empty()) return scenario.modes;
@@ -76,7 +109,14 @@ void Run(const RunArgs& args) {
   options.modes = ModesOf(args.mode, scenario);
   options.quiet = args.quiet;
   options.images = !args.no_images;
+  // Externals are parsed before the run: a bad --external is exit 2 before any simulation.
+  for (const std::string& spec : args.externals) harness::ParseExternal(spec);
   const harness::RunOutcome outcome = harness::RunScenario(scenario, options);
+  const int external_failed = RunExternals(args, scenario, out);
+  if (external_failed > 0) {
+    throw ExitError(1, "glio run: " + std::to_string(external_failed) +
+                           " external estimator(s) failed (see " + out + "/external/)");
+  }
   if (!outcome.report.passed) {
     throw ExitError(1, "glio run: " + std::to_string(outcome.failed_checks.size()) +
                            " expectation(s) of the scenario missed (see " + out + "/report.json)");
@@ -104,6 +144,17 @@ void RegisterRun(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", args->quiet, "No progress bar and no summary table");
   cmd->add_flag("--no-scene", args->no_images, "Skip the off-screen 3-D render (scene.png)");
+  cmd->add_option("--external", args->externals,
+                  "An external estimator NAME='CMD {dataset} {out}' run on the recorded sensor "
+                  "data; it writes a TUM estimate at {out}, scored beside the built-in modes "
+                  "(repeatable)")
+      ->type_name("NAME=CMD");
+  cmd->add_option("--external-format", args->external_format,
+                  "Dataset the external estimators read: kitti (folder, default) or bag")
+      ->check(CLI::IsMember({"kitti", "bag"}));
+  cmd->add_option("--external-time-limit", args->external_time_limit_s,
+                  "Seconds an external estimator may run before it is killed (default 600)")
+      ->check(CLI::Range(0.1, 1e6));
   cmd->callback([args] { Run(*args); });
 }
 
