@@ -13,6 +13,20 @@
 
 namespace app {
 
+void AddExternalArgs(CLI::App* cmd, ExternalArgs* args) {
+  cmd->add_option("--external", args->specs,
+                  "An external estimator NAME='CMD {dataset} {out}' run on the recorded sensor "
+                  "data; it writes a TUM estimate at {out}, scored beside the built-in modes "
+                  "(repeatable)")
+      ->type_name("NAME=CMD");
+  cmd->add_option("--external-format", args->format,
+                  "Dataset the external estimators read: kitti (folder, default) or bag")
+      ->check(CLI::IsMember({"kitti", "bag"}));
+  cmd->add_option("--external-time-limit", args->time_limit_s,
+                  "Seconds an external estimator may run before it is killed (default 600)")
+      ->check(CLI::Range(0.1, 1e6));
+}
+
 void AddScenarioArgs(CLI::App* cmd, ScenarioArgs* args, bool path_required) {
   CLI::Option* path =
       cmd->add_option("scenario", args->path,

@@ -34,6 +34,16 @@ struct ScenarioArgs {
 // Adds the SCENARIO positional (required or optional) and the --set/--seed options to `cmd`.
 void AddScenarioArgs(CLI::App* cmd, ScenarioArgs* args, bool path_required);
 
+// The --external options of glio run and glio sweep.
+struct ExternalArgs {
+  std::vector<std::string> specs;  // NAME=CMD
+  std::string format = "kitti";
+  double time_limit_s = 600.0;
+};
+
+// Adds --external (repeatable), --external-format and --external-time-limit to `cmd`.
+void AddExternalArgs(CLI::App* cmd, ExternalArgs* args);
+
 // Loads, overrides and validates the scenario; throws harness::InputError (exit 2) on bad input.
 harness::Scenario LoadScenarioArgs(const ScenarioArgs& args);
 

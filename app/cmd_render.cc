@@ -25,11 +25,12 @@ struct RenderArgs {
 void Render(const RenderArgs& args) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(args.run_dir)) {
-    throw ExitError(2, "glio render: '" + args.run_dir + "' is not a run folder (no such directory)");
+    throw ExitError(2,
+                    "glio render: '" + args.run_dir + "' is not a run folder (no such directory)");
   }
   if (!fs::exists(fs::path(args.run_dir) / "report.json")) {
-    throw ExitError(2, "glio render: " + args.run_dir +
-                           "/report.json is missing: not a finished run folder");
+    throw ExitError(
+        2, "glio render: " + args.run_dir + "/report.json is missing: not a finished run folder");
   }
   reports::RunFolder folder;
   try {

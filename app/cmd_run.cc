@@ -30,20 +30,19 @@ struct RunArgs {
   bool quiet = false;
   bool no_images = false;
   int threads = 0;
-  std::vector<std::string> externals;  // NAME=CMD
-  std::string external_format = "kitti";
-  double external_time_limit_s = 600.0;
+  ExternalArgs external;
 };
 
 // Runs the --external commands on the recorded run and adds them to the folder; prints what
 // each did and the table with them. Returns the number that failed.
 int RunExternals(const RunArgs& args, const harness::Scenario& scenario, const std::string& out) {
   std::vector<harness::ExternalEstimator> estimators;
-  for (const std::string& spec : args.externals) estimators.push_back(harness::ParseExternal(spec));
+  for (const std::string& spec : args.external.specs)
+    estimators.push_back(harness::ParseExternal(spec));
   if (estimators.empty()) return 0;
   harness::ExternalOptions options;
-  options.dataset_format = args.external_format;
-  options.time_limit_s = args.external_time_limit_s;
+  options.dataset_format = args.external.format;
+  options.time_limit_s = args.external.time_limit_s;
   if (!args.quiet)
     std::printf("recording the run for %zu external estimator(s)\n", estimators.size());
   const std::vector<harness::ExternalResult> results =
@@ -110,7 +109,7 @@ void Run(const RunArgs& args) {
   options.quiet = args.quiet;
   options.images = !args.no_images;
   // Externals are parsed before the run: a bad --external is exit 2 before any simulation.
-  for (const std::string& spec : args.externals) harness::ParseExternal(spec);
+  for (const std::string& spec : args.external.specs) harness::ParseExternal(spec);
   const harness::RunOutcome outcome = harness::RunScenario(scenario, options);
   const int external_failed = RunExternals(args, scenario, out);
   if (external_failed > 0) {
@@ -144,17 +143,7 @@ void RegisterRun(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", args->quiet, "No progress bar and no summary table");
   cmd->add_flag("--no-scene", args->no_images, "Skip the off-screen 3-D render (scene.png)");
-  cmd->add_option("--external", args->externals,
-                  "An external estimator NAME='CMD {dataset} {out}' run on the recorded sensor "
-                  "data; it writes a TUM estimate at {out}, scored beside the built-in modes "
-                  "(repeatable)")
-      ->type_name("NAME=CMD");
-  cmd->add_option("--external-format", args->external_format,
-                  "Dataset the external estimators read: kitti (folder, default) or bag")
-      ->check(CLI::IsMember({"kitti", "bag"}));
-  cmd->add_option("--external-time-limit", args->external_time_limit_s,
-                  "Seconds an external estimator may run before it is killed (default 600)")
-      ->check(CLI::Range(0.1, 1e6));
+  AddExternalArgs(cmd, &args->external);
   cmd->callback([args] { Run(*args); });
 }
 

@@ -1,5 +1,6 @@
 // glio sweep: run a scenario over a grid of parameter values and seeds, in parallel child
 // processes or as one Slurm job array, resumably; collect sweep.csv, sweep.png and index.html.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <climits>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "app/cli_common.h"
+#include "harness/external.h"
 #include "harness/progress.h"
 #include "harness/scenario_error.h"
 #include "harness/scenario_loader.h"
@@ -31,6 +33,7 @@ struct SweepArgs {
   std::string backend = "local";
   std::string collect_dir;
   harness::SlurmOptions slurm;
+  ExternalArgs external;
   std::vector<CLI::Option*> slurm_only;  // the options that only --backend slurm takes
   std::vector<CLI::Option*> grid;        // the options --collect does not take
 };
@@ -42,6 +45,15 @@ harness::SweepPlan PlanSweep(const SweepArgs& args, const harness::Scenario& bas
   for (const std::string& spec : args.vary) axes.push_back(harness::ParseVary(spec));
   harness::SweepPlan plan =
       harness::BuildSweepPlan(args.scenario.path, args.scenario.sets, axes, args.seeds, base.seed);
+  for (const std::string& spec : args.external.specs) {
+    harness::ParseExternal(spec);  // exit 2 before anything runs
+    plan.run_args.insert(plan.run_args.end(), {"--external", spec});
+  }
+  if (!args.external.specs.empty()) {
+    plan.run_args.insert(plan.run_args.end(),
+                         {"--external-format", args.external.format, "--external-time-limit",
+                          fmt::format("{}", args.external.time_limit_s)});
+  }
   for (const harness::SweepRun& run : plan.runs) {
     std::vector<std::string> sets = plan.base_sets;
     for (const auto& [key, value] : run.sets) sets.push_back(key + "=" + value);
@@ -227,6 +239,7 @@ void RegisterSweep(CLI::App& app) {
                            ->check(CLI::IsMember({"local", "slurm"})));
   AddSlurmOptions(cmd, args.get());
   for (CLI::Option* o : args->slurm_only) args->grid.push_back(o);
+  AddExternalArgs(cmd, &args->external);
   cmd->add_option("--collect", args->collect_dir,
                   "Only aggregate the sweep folder DIR (runs produced elsewhere, copied back)")
       ->type_name("DIR");

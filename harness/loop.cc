@@ -106,12 +106,13 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
   const sim::SimModel model(result.world, setup);
   sim::SimState state = sim::MakeSimState(model);
 
-  // One core per mode, each with the scenario's fusion config in its own mode.
+  // One estimator per mode, each GLIO core with the scenario's fusion config in its own mode,
+  // then the in-process estimators of the user.
   struct Core {
-    std::unique_ptr<fusion::Odometry> odometry;
+    std::unique_ptr<Estimator> estimator;
     ModeRun run;
     int gnss_accepted_before = 0;
-    std::unique_ptr<FaultTally> tally;  // injected faults: the core's counts in their windows
+    std::unique_ptr<FaultTally> tally;  // GLIO cores with injected faults: counts in windows
   };
   std::vector<Core> cores;
   for (const std::string& name : options.modes) {
@@ -120,9 +121,15 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
     Core core;
     // The core is told the nominal extrinsics; the simulator mounts the LiDAR with
     // lidar.extrinsic_error on top (sim::TrueBodyLidar) and stamps on the sensors' clocks.
-    core.odometry = std::make_unique<fusion::Odometry>(config, setup.extrinsics);
+    core.estimator = std::make_unique<OdometryEstimator>(config, setup.extrinsics);
     core.run.mode = name;
     core.tally = std::make_unique<FaultTally>(scenario.faults, config.mode);
+    cores.push_back(std::move(core));
+  }
+  for (const InProcessEstimator& user : options.in_process) {
+    Core core;
+    core.estimator = user.make();
+    core.run.mode = user.name;
     cores.push_back(std::move(core));
   }
 
@@ -134,36 +141,40 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
   FaultInjector injector(scenario.faults, scenario.seed);
   const bool tally = !injector.empty();
   const auto call = [&](Core& c, double t_s, const auto& add) {
+    const fusion::Odometry* core = c.estimator->Core();
+    const bool count = tally && core != nullptr && c.tally;
     fusion::FaultCounters before;
-    if (tally) before = c.odometry->Faults();
+    if (count) before = core->Faults();
     const Clock::time_point f0 = Clock::now();
-    add(*c.odometry);
+    add(*c.estimator);
     const double dt = SecondsSince(f0);
     c.run.fusion_wall_s += dt;
     fusion_s += dt;
-    if (tally) c.tally->Observe(t_s, before, c.odometry->Faults());
+    if (count) c.tally->Observe(t_s, before, core->Faults());
   };
   const auto feed = [&](const sim::Message& message) {
     const sim::Message* msg = &message;
     result.sim_s = std::max(result.sim_s, msg->t_s);
     if (const auto* imu = std::get_if<fusion::ImuSample>(&msg->data)) {
       ++result.imu_messages;
-      for (Core& c : cores) call(c, msg->t_s, [&](fusion::Odometry& o) { o.AddImu(*imu); });
+      for (Core& c : cores) call(c, msg->t_s, [&](Estimator& e) { e.AddImu(*imu); });
     } else if (const auto* cloud = std::get_if<fusion::PointCloud>(&msg->data)) {
       ++result.scans;
-      for (Core& c : cores) call(c, msg->t_s, [&](fusion::Odometry& o) { o.AddScan(*cloud); });
+      for (Core& c : cores) call(c, msg->t_s, [&](Estimator& e) { e.AddScan(*cloud); });
     } else if (const auto* fix = std::get_if<fusion::GnssFix>(&msg->data)) {
       for (Core& c : cores) {
-        call(c, msg->t_s, [&](fusion::Odometry& o) { o.AddGnss(*fix); });
+        call(c, msg->t_s, [&](Estimator& e) { e.AddGnss(*fix); });
         GnssEpochRecord epoch;
         epoch.t_s = fix->t_s;
         epoch.status = fix->status;
         epoch.clear_sats = fix->num_sats;
-        const int accepted = c.odometry->GnssCounts().accepted;
-        if (c.odometry->config().mode == fusion::Mode::kGlio) {
-          epoch.accepted = accepted > c.gnss_accepted_before;
+        if (const fusion::Odometry* core = c.estimator->Core()) {
+          const int accepted = core->GnssCounts().accepted;
+          if (core->config().mode == fusion::Mode::kGlio) {
+            epoch.accepted = accepted > c.gnss_accepted_before;
+          }
+          c.gnss_accepted_before = accepted;
         }
-        c.gnss_accepted_before = accepted;
         c.run.gnss.push_back(epoch);
       }
     } else if (const auto* gt = std::get_if<sim::GnssTruth>(&msg->data)) {
@@ -211,15 +222,19 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
   result.fault_events = injector.events();
 
   for (Core& c : cores) {
-    c.odometry->Flush();
-    c.run.records = c.odometry->Records();
-    c.run.scan_ms = ScanTimesMs(c.run.records);
-    c.run.faults = c.odometry->Faults();
-    c.run.gnss_counts = c.odometry->GnssCounts();
-    c.run.faults_detected = c.tally->detected();
-    c.run.estimate_world = ToTrajectory(c.odometry->ScanPoses(), Eigen::Isometry3d::Identity());
+    c.estimator->Flush();
+    if (const fusion::Odometry* core = c.estimator->Core()) {
+      c.run.records = core->Records();
+      c.run.scan_ms = ScanTimesMs(c.run.records);
+      c.run.faults = core->Faults();
+      c.run.gnss_counts = core->GnssCounts();
+    }
+    if (c.tally) c.run.faults_detected = c.tally->detected();
+    const std::vector<fusion::StampedPose> poses = c.estimator->Poses();
+    c.run.estimate_world = ToTrajectory(poses, Eigen::Isometry3d::Identity());
     c.run.T_orchard_world = AnchorToTruth(result.truth, c.run.estimate_world);
-    c.run.estimate_orchard = ToTrajectory(c.odometry->ScanPoses(), c.run.T_orchard_world);
+    c.run.estimate_orchard = ToTrajectory(poses, c.run.T_orchard_world);
+    c.run.built_in = c.estimator->Core() != nullptr;
     result.modes.push_back(std::move(c.run));
   }
   result.wall_s = SecondsSince(t0);

@@ -10,6 +10,7 @@
 
 #include "fusion/config.h"
 #include "fusion/odometry.h"
+#include "harness/estimator.h"
 #include "harness/faults.h"
 #include "harness/metrics_outages.h"
 #include "harness/scenario.h"
@@ -43,6 +44,7 @@ struct ModeRun {
   std::vector<double> scan_ms;        // ScanTimesMs(records)
   std::vector<int> faults_detected;   // per injected fault: the core's counts in its window
   double fusion_wall_s = 0.0;
+  bool built_in = true;  // a GLIO core (false: an in-process estimator of the user)
 };
 
 struct LoopResult {
@@ -62,6 +64,7 @@ struct LoopResult {
 
 struct LoopOptions {
   std::vector<std::string> modes = {"glio"};
+  std::vector<InProcessEstimator> in_process;  // run after the modes, on the same messages
   // Called now and then with the sim time reached and the wall time so far.
   std::function<void(double sim_t_s, double wall_s)> on_progress;
 };

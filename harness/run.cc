@@ -19,6 +19,45 @@ namespace harness {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The metrics of one mode of the loop; a built-in core's counters and fault scores too. An
+// in-process estimator that cannot be scored (fewer than 3 poses near the truth in time) is a
+// failed mode with the reason, not a failed run.
+RunMetrics ScoreModeRun(const LoopResult& loop,
+                        const ModeRun& run,
+                        const std::vector<OutageInterval>& scheduled,
+                        std::vector<std::string>* failed_checks) {
+  RunInputs inputs;
+  inputs.mode = run.mode;
+  inputs.truth = &loop.truth;
+  inputs.estimate = &run.estimate_orchard;
+  inputs.lanes = &loop.world.lanes;
+  inputs.gnss = run.gnss;
+  inputs.scheduled_outages = scheduled;
+  inputs.scan_ms = run.scan_ms;
+  inputs.wall_s = loop.wall_s;
+  inputs.sim_s = loop.sim_s;
+  if (!run.built_in) {
+    try {
+      return ComputeRunMetrics(inputs, MetricsOptions{});
+    } catch (const AlignmentError& e) {
+      RunMetrics failed;
+      failed.report.failure = e.what();
+      failed.report.passed = false;
+      return failed;
+    }
+  }
+  RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
+  FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
+  // Injected faults beside what the core counted, with error and recovery per fault.
+  AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, &m.report.faults,
+                     failed_checks);
+  return m;
+}
+
+}  // namespace
+
 std::string GitCommit() { return GLIO_GIT_COMMIT; }
 
 bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks) {
@@ -123,6 +162,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   Progress progress("run " + scenario.name, scenario.duration_s, "sim s");
   LoopOptions loop_options;
   loop_options.modes = modes;
+  loop_options.in_process = options.in_process;
   if (!options.quiet) {
     loop_options.on_progress = [&](double sim_t, double wall_s) {
       progress.Update(sim_t, fmt::format("RTF {:.1f}x", wall_s > 0 ? sim_t / wall_s : 0.0));
@@ -143,22 +183,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<reports::ErrorRow> all_errors;
   std::vector<RunMetrics> metrics;
   for (const ModeRun& run : loop.modes) {
-    RunInputs inputs;
-    inputs.mode = run.mode;
-    inputs.truth = &loop.truth;
-    inputs.estimate = &run.estimate_orchard;
-    inputs.lanes = &loop.world.lanes;
-    inputs.gnss = run.gnss;
-    inputs.scheduled_outages = scheduled;
-    inputs.scan_ms = run.scan_ms;
-    inputs.wall_s = loop.wall_s;
-    inputs.sim_s = loop.sim_s;
-    MetricsOptions metric_options;
-    RunMetrics m = ComputeRunMetrics(inputs, metric_options);
-    FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
-    // Injected faults beside what the core counted, with error and recovery per fault.
-    AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, &m.report.faults,
-                       &outcome.failed_checks);
+    RunMetrics m = ScoreModeRun(loop, run, scheduled, &outcome.failed_checks);
     all_errors.insert(all_errors.end(), m.errors.begin(), m.errors.end());
     report.runs.emplace_back(run.mode, m.report);
     metrics.push_back(std::move(m));
@@ -166,7 +191,13 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   // The scenario's own thresholds.
   report.expect = nlohmann::ordered_json::object();
-  for (auto& [mode, r] : report.runs) {
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    auto& [mode, r] = report.runs[i];
+    if (!loop.modes[i].built_in) {  // the user's estimator: no thresholds of ours
+      r.passed = r.failure.empty();
+      if (!r.passed) outcome.failed_checks.push_back(mode + ": " + r.failure);
+      continue;
+    }
     nlohmann::ordered_json checks =
         CheckExpect(mode, scenario.expect.For(mode), r, &outcome.failed_checks);
     if (!checks.empty()) report.expect[mode] = checks;
@@ -181,8 +212,10 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   reports::RunFolder folder;
   folder.report = report;
   folder.truth = loop.truth;
-  for (const ModeRun& run : loop.modes)
-    folder.estimates.emplace_back(run.mode, run.estimate_orchard);
+  for (const ModeRun& run : loop.modes) {
+    if (!run.estimate_orchard.empty())
+      folder.estimates.emplace_back(run.mode, run.estimate_orchard);
+  }
   folder.gnss = loop.fixes;
   folder.errors = std::move(all_errors);
   folder.scenario_yaml = ScenarioToYaml(scenario);

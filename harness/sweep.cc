@@ -155,6 +155,7 @@ std::vector<std::string> RunArguments(const SweepPlan& plan,
   }
   args.insert(args.end(), {"--seed", std::to_string(run.seed), "--out", run_dir, "--threads",
                            std::to_string(threads), "--quiet"});
+  args.insert(args.end(), plan.run_args.begin(), plan.run_args.end());
   return args;
 }
 

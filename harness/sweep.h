@@ -28,7 +28,8 @@ struct SweepPlan {
   std::vector<std::string> base_sets;  // --set given to the sweep itself, applied first
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
-  std::vector<SweepRun> runs;  // axes product (first axis slowest) x seeds
+  std::vector<SweepRun> runs;         // axes product (first axis slowest) x seeds
+  std::vector<std::string> run_args;  // more `glio run` arguments of every run (--external ...)
 };
 
 // Parses "key=v1,v2,..." (throws harness::InputError naming the --vary spec).

@@ -45,6 +45,7 @@ void WriteSweepPlanFile(const SweepPlan& plan,
   for (const SweepAxis& a : plan.axes) j["axes"].push_back({{"key", a.key}, {"values", a.values}});
   j["base_seed"] = plan.seeds.empty() ? 1 : plan.seeds.front();
   j["num_seeds"] = plan.seeds.size();
+  j["run_args"] = plan.run_args;
   reports::WriteFileAtomic((fs::path(out_dir) / "sweep.json").string(), j.dump(2) + "\n");
 }
 
@@ -77,6 +78,9 @@ StoredSweep ReadSweepPlanFile(const std::string& out_dir) {
     stored.plan = BuildSweepPlan(Get<std::string>(j, "scenario", file),
                                  Get<std::vector<std::string>>(j, "sets", file), std::move(axes),
                                  num_seeds, Get<std::uint64_t>(j, "base_seed", file));
+    if (j.contains("run_args")) {  // sweeps before --external have none
+      stored.plan.run_args = Get<std::vector<std::string>>(j, "run_args", file);
+    }
   } catch (const InputError& e) {
     throw InputError(file + ": " + e.what());
   }

@@ -1,0 +1,56 @@
+// The estimator the loop feeds: any odometry that takes the time-ordered sensor messages and
+// gives body poses. fusion::Odometry is one (OdometryEstimator); a C++ user's own estimator
+// derives from Estimator and runs in the loop beside the built-in modes, on the same messages,
+// scored with the same metrics (LoopOptions::in_process, RunOptions::in_process).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fusion/odometry.h"
+#include "fusion/types.h"
+
+namespace harness {
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  // Messages in time order, as a driver publishes them (no look-ahead).
+  virtual void AddImu(const fusion::ImuSample& sample) = 0;
+  virtual void AddGnss(const fusion::GnssFix& fix) = 0;
+  virtual void AddScan(const fusion::PointCloud& cloud) = 0;
+  // Called once after the last message: finish buffered work.
+  virtual void Flush() {}
+  // The estimate: T_world_body in the estimator's own world frame, ascending stamps. It is
+  // anchored at its first pose on the truth before scoring.
+  virtual std::vector<fusion::StampedPose> Poses() const = 0;
+  // The GLIO core behind the estimator, if it is one (its counters go into the report).
+  virtual const fusion::Odometry* Core() const { return nullptr; }
+};
+
+// fusion::Odometry as an Estimator.
+class OdometryEstimator : public Estimator {
+ public:
+  OdometryEstimator(const fusion::Config& config, const fusion::Extrinsics& extrinsics)
+      : odometry_(config, extrinsics) {}
+  void AddImu(const fusion::ImuSample& sample) override { odometry_.AddImu(sample); }
+  void AddGnss(const fusion::GnssFix& fix) override { odometry_.AddGnss(fix); }
+  void AddScan(const fusion::PointCloud& cloud) override { odometry_.AddScan(cloud); }
+  void Flush() override { odometry_.Flush(); }
+  std::vector<fusion::StampedPose> Poses() const override { return odometry_.ScanPoses(); }
+  const fusion::Odometry* Core() const override { return &odometry_; }
+
+ private:
+  fusion::Odometry odometry_;
+};
+
+// A named in-process estimator: the loop calls `make` once per run.
+struct InProcessEstimator {
+  std::string name;
+  std::function<std::unique_ptr<Estimator>()> make;
+};
+
+}  // namespace harness
