@@ -42,6 +42,24 @@ int LatestEpoch(const std::vector<GnssEpochRecord>& epochs, double t) {
 
 }  // namespace
 
+std::vector<reports::RpeSegment> ComputeRpeSegments(const Trajectory& gt, const Trajectory& est) {
+  std::vector<reports::RpeSegment> out;
+  for (const double length_m : {10.0, 20.0, 50.0, 100.0}) {
+    const RpeErrors e = ComputeRpeErrors(gt, est, length_m, RpeUnit::kMeters);
+    if (e.trans_m.empty()) continue;
+    reports::RpeSegment s;
+    s.length_m = length_m;
+    s.n = static_cast<int>(e.trans_m.size());
+    s.min = *std::min_element(e.trans_m.begin(), e.trans_m.end());
+    s.q1 = Quantile(e.trans_m, 0.25);
+    s.median = Quantile(e.trans_m, 0.5);
+    s.q3 = Quantile(e.trans_m, 0.75);
+    s.max = *std::max_element(e.trans_m.begin(), e.trans_m.end());
+    out.push_back(s);
+  }
+  return out;
+}
+
 reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c) {
   reports::AlignmentBlock b;
   b.singular_values = {c.singular_values[0], c.singular_values[1], c.singular_values[2]};
@@ -68,6 +86,7 @@ RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& mode
   r.alignment = ToAlignmentBlock(tm.condition);
   r.ate = tm.ate;
   r.rpe = tm.rpe;
+  r.rpe_segments = ComputeRpeSegments(tm.gt_matched, tm.est_matched);
   r.kitti = tm.kitti;
   r.matched_poses = static_cast<int>(tm.association.size());
 

@@ -78,6 +78,10 @@ struct RunMetrics {
 
 RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& options);
 
+// RPE translation quartiles over 10, 20, 50 and 100 m of path (those with >= 1 pair), of an
+// associated estimate (gt[i] with est[i]).
+std::vector<reports::RpeSegment> ComputeRpeSegments(const Trajectory& gt, const Trajectory& est);
+
 // The alignment block of a report from the measured condition.
 reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c);
 

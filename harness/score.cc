@@ -116,31 +116,25 @@ std::vector<std::pair<std::string, std::string>> AddEstimatesToRunFolder(
   const FolderContext context = ReadFolderContext(dir, folder);
   std::vector<std::pair<std::string, std::string>> failed;
   for (const ExtraEstimate& x : estimates) {
-    reports::ModeReport report;
-    std::vector<reports::ErrorRow> errors;
-    reports::Trajectory anchored;
     std::string failure = x.failure.value_or("");
     if (failure.empty() && x.trajectory.empty()) failure = "the estimate has no poses";
     if (failure.empty()) {
-      anchored = AnchorOnTruth(folder.truth, x.trajectory);
+      const reports::Trajectory anchored = AnchorOnTruth(folder.truth, x.trajectory);
       try {
-        RunMetrics m = ScoreOne(folder, context, x.name, anchored);
-        report = m.report;
-        errors = std::move(m.errors);
+        const RunMetrics m = ScoreOne(folder, context, x.name, anchored);
+        PutMode(x.name, m.report, m.errors, &folder);
+        PutEstimate(x.name, anchored, &folder);
+        continue;
       } catch (const AlignmentError& e) {
         failure = e.what();
       }
     }
-    if (!failure.empty()) {
-      report = reports::ModeReport{};
-      report.failure = failure;
-      report.passed = false;
-      anchored = reports::Trajectory{};
-      errors.clear();
-      failed.emplace_back(x.name, failure);
-    }
-    PutMode(x.name, report, errors, &folder);
-    PutEstimate(x.name, anchored, &folder);
+    reports::ModeReport report;
+    report.failure = failure;
+    report.passed = false;
+    PutMode(x.name, report, {}, &folder);
+    PutEstimate(x.name, reports::Trajectory{}, &folder);
+    failed.emplace_back(x.name, failure);
   }
   for (const auto& [mode, r] : folder.report.runs) {
     if (!r.passed) folder.report.passed = false;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "harness/metrics_stats.h"
 #include "harness/scenario_error.h"
 #include "harness/sweep_manifest.h"
 #include "reports/html.h"
@@ -15,6 +16,43 @@
 namespace harness {
 
 namespace fs = std::filesystem;
+
+std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::SweepRow>& rows) {
+  std::vector<reports::SweepGridRow> grid;
+  std::vector<std::vector<const reports::SweepRow*>> members;
+  for (const reports::SweepRow& r : rows) {
+    std::size_t k = 0;
+    while (k < grid.size() && !(grid[k].values == r.values && grid[k].mode == r.mode)) ++k;
+    if (k == grid.size()) {
+      grid.emplace_back();
+      grid.back().values = r.values;
+      grid.back().mode = r.mode;
+      members.emplace_back();
+    }
+    members[k].push_back(&r);
+  }
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    reports::SweepGridRow& g = grid[k];
+    std::vector<double> ate, outage, recovery;
+    for (const reports::SweepRow* r : members[k]) {
+      ++g.seeds;
+      g.passed += r->passed ? 1 : 0;
+      ate.push_back(r->headline == "anchored" ? r->ate_anchored_trans_rmse_m : r->ate_trans_rmse_m);
+      outage.push_back(r->max_outage_error_m);
+      g.recovery_scored = r->recovery_scored;
+      if (r->recovery_scored && r->recovery_s) recovery.push_back(*r->recovery_s);
+    }
+    g.ate_median_m = Quantile(ate, 0.5);
+    g.ate_p10_m = Quantile(ate, 0.1);
+    g.ate_p90_m = Quantile(ate, 0.9);
+    g.outage_median_m = Quantile(outage, 0.5);
+    g.outage_p10_m = Quantile(outage, 0.1);
+    g.outage_p90_m = Quantile(outage, 0.9);
+    g.recovered = static_cast<int>(recovery.size());
+    if (!recovery.empty()) g.recovery_median_s = Quantile(recovery, 0.5);
+  }
+  return grid;
+}
 
 SweepSummary WriteSweepReport(const SweepPlan& plan,
                               const std::string& out_dir,
@@ -76,6 +114,7 @@ SweepSummary WriteSweepReport(const SweepPlan& plan,
   reports::SweepPage page;
   page.title = plot.title;
   page.rows = rows;
+  page.grid = SweepGridRows(rows);
   if (!plot.points.empty()) {
     reports::WriteSweepPng(plot, (fs::path(out_dir) / "sweep.png").string());
     page.images.push_back("sweep.png");

@@ -7,8 +7,13 @@
 #include <vector>
 
 #include "harness/sweep.h"
+#include "reports/html.h"
 
 namespace harness {
+
+// One row per grid point and mode (the rows of its seeds): median and 10-90 % of the headline
+// ATE and the worst outage error, median recovery over the seeds that recovered, seeds passed.
+std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::SweepRow>& rows);
 
 struct SweepSummary {
   int rows = 0;                           // of sweep.csv

@@ -107,6 +107,31 @@ std::string RunSummaryTable(const RunReport& r) {
   return h + warnings;
 }
 
+// Per grid point and mode: median [10 %, 90 %] over the seeds.
+std::string SweepGridTable(const std::vector<SweepGridRow>& grid) {
+  if (grid.empty()) return "";
+  std::string h = "<h2>Grid points</h2>\n<table>\n<tr>";
+  for (const auto& [key, value] : grid.front().values) h += "<th>" + HtmlEscape(key) + "</th>";
+  h += "<th>mode</th><th>seeds</th><th>headline ATE [m]: median [10 %, 90 %]</th>"
+       "<th>max outage error [m]: median [10 %, 90 %]</th><th>recovery [s]: median "
+       "(recovered)</th><th>checks passed</th></tr>\n";
+  for (const SweepGridRow& g : grid) {
+    h += "<tr>";
+    for (const auto& [key, value] : g.values) h += "<td>" + HtmlEscape(value) + "</td>";
+    const std::string recovery =
+        !g.recovery_scored ? std::string("n/a")
+                           : fmt::format("{} ({} of {})", Opt(g.recovery_median_s, 2, "never"),
+                                         g.recovered, g.seeds);
+    h += fmt::format(
+        "<td>{}</td><td>{}</td><td>{} [{}, {}]</td><td>{} [{}, {}]</td><td>{}</td>"
+        "<td class=\"{}\">{} of {}</td></tr>\n",
+        HtmlEscape(g.mode), g.seeds, Num(g.ate_median_m, 3), Num(g.ate_p10_m, 3),
+        Num(g.ate_p90_m, 3), Num(g.outage_median_m, 3), Num(g.outage_p10_m, 3),
+        Num(g.outage_p90_m, 3), recovery, g.passed == g.seeds ? "pass" : "fail", g.passed, g.seeds);
+  }
+  return h + "</table>\n";
+}
+
 std::string Head(const std::string& title) {
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -234,6 +259,7 @@ std::string RenderSweepHtml(const SweepPage& page) {
   for (const std::string& img : page.images) {
     h += fmt::format("<p><img src=\"{0}\" alt=\"{0}\"></p>\n", HtmlEscape(img));
   }
+  h += SweepGridTable(page.grid);
   h += "<h2>Runs</h2>\n<table>\n<tr><th>run</th>";
   if (!page.rows.empty()) {
     for (const auto& [key, value] : page.rows.front().values) {

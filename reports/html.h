@@ -41,8 +41,23 @@ struct SweepRow {
   bool passed = true;                // this mode's checks
 };
 
+// One grid point and mode over its seeds: median and 10-90 % of the headline ATE and of the
+// worst outage error, recovery where scored, and how many seeds passed.
+struct SweepGridRow {
+  std::vector<std::pair<std::string, std::string>> values;
+  std::string mode;
+  int seeds = 0;
+  int passed = 0;
+  double ate_median_m = 0.0, ate_p10_m = 0.0, ate_p90_m = 0.0;
+  double outage_median_m = 0.0, outage_p10_m = 0.0, outage_p90_m = 0.0;
+  std::optional<double> recovery_median_s;  // over the seeds that recovered; null: none did
+  int recovered = 0;                        // seeds whose recovery was scored and happened
+  bool recovery_scored = true;
+};
+
 struct SweepPage {
   std::string title;
+  std::vector<SweepGridRow> grid;  // per grid point and mode
   std::vector<SweepRow> rows;
   std::vector<std::string> images;  // e.g. sweep.png
 };

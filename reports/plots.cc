@@ -19,19 +19,6 @@ constexpr Color kTruthColor{20, 20, 20, 255};
 constexpr Color kOutageColor{240, 210, 40, 255};
 constexpr Color kSwitchColor{190, 0, 80, 255};
 
-TextStyle Title() {
-  TextStyle s;
-  s.scale = 3.0;
-  return s;
-}
-
-TextStyle Small(Color c = palette::kBlack) {
-  TextStyle s;
-  s.scale = 2.0;
-  s.color = c;
-  return s;
-}
-
 bool InAny(const std::vector<TimeInterval>& intervals, double t) {
   for (const TimeInterval& iv : intervals) {
     if (t >= iv.start_s && t <= iv.end_s) return true;
@@ -44,14 +31,6 @@ std::vector<Eigen::Vector2d> ToPixels(const MapView& view, const Trajectory& t) 
   px.reserve(t.size());
   for (const Eigen::Vector3d& p : t.position_m) px.push_back(view.ToPixel(p.head<2>()));
   return px;
-}
-
-// Index of the pose nearest in time to t (stamps ascending).
-std::size_t NearestIndex(const Trajectory& t, double stamp) {
-  const auto it = std::lower_bound(t.t_s.begin(), t.t_s.end(), stamp);
-  if (it == t.t_s.end()) return t.size() - 1;
-  const auto k = static_cast<std::size_t>(it - t.t_s.begin());
-  return (k > 0 && stamp - t.t_s[k - 1] < *it - stamp) ? k - 1 : k;
 }
 
 Eigen::AlignedBox2d PlotBounds(const TrajectoryPlot& plot) {
@@ -193,7 +172,7 @@ Canvas RenderTrajectory(const TrajectoryPlot& plot) {
   }
 
   // Title, scale bar, legend.
-  canvas.DrawText(margins.left_px, 22, plot.title, Title());
+  canvas.DrawText(margins.left_px, 22, plot.title, PlotTitleStyle());
   DrawScaleBar(canvas, view, margins.left_px + 10, height - 18.0);
   DrawLegend(canvas, plot.width_px - 15.0, margins.top_px, legend);
   return canvas;
@@ -201,7 +180,7 @@ Canvas RenderTrajectory(const TrajectoryPlot& plot) {
 
 Canvas RenderErrors(const ErrorsPlot& plot) {
   Canvas canvas(plot.width_px, plot.height_px, palette::kWhite);
-  canvas.DrawText(90, 18, plot.title, Title());
+  canvas.DrawText(90, 18, plot.title, PlotTitleStyle());
 
   // Modes in order of appearance, and the time range.
   std::vector<std::string> modes;
@@ -277,19 +256,19 @@ Canvas RenderErrors(const ErrorsPlot& plot) {
     }
   }
   canvas.StrokeRect(left, strip_top, right, strip_top + strip_h, palette::kBlack, 1.0);
-  TextStyle strip_label = Small();
+  TextStyle strip_label = PlotSmallStyle();
   strip_label.align = TextAlign::kRight;
   canvas.DrawText(left - 8, strip_top + 6, "GNSS", strip_label);
   const std::vector<double> ticks = NiceTicks(t0, t1, 10);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-  TextStyle tick = Small(Color{60, 60, 60, 255});
+  TextStyle tick = PlotSmallStyle(Color{60, 60, 60, 255});
   tick.align = TextAlign::kCentre;
   for (double v : ticks) {
     canvas.DrawLine({strip.X(v), strip_top + strip_h}, {strip.X(v), strip_top + strip_h + 6},
                     palette::kBlack, 1.5);
     canvas.DrawText(strip.X(v), strip_top + strip_h + 10, TickLabel(v, step), tick);
   }
-  TextStyle xl = Small();
+  TextStyle xl = PlotSmallStyle();
   xl.align = TextAlign::kCentre;
   canvas.DrawText(0.5 * (left + right), strip_top + strip_h + 32, "time [s]", xl);
 
@@ -314,7 +293,7 @@ Canvas RenderErrors(const ErrorsPlot& plot) {
     } else {
       canvas.FillRect(x, y, x + 28, y + 14, e.color);
     }
-    canvas.DrawText(x + 36, y, e.label, Small());
+    canvas.DrawText(x + 36, y, e.label, PlotSmallStyle());
     x += 36 + w + 28;
   }
   return canvas;
@@ -322,7 +301,7 @@ Canvas RenderErrors(const ErrorsPlot& plot) {
 
 Canvas RenderSweep(const SweepPlot& plot) {
   Canvas canvas(plot.width_px, plot.height_px, palette::kWhite);
-  canvas.DrawText(90, 18, plot.title, Title());
+  canvas.DrawText(90, 18, plot.title, PlotTitleStyle());
 
   // Group by mode and x.
   std::vector<std::string> modes;
@@ -404,7 +383,7 @@ Canvas RenderSweep(const SweepPlot& plot) {
     const Color c = ModeColor(modes[k], static_cast<int>(k));
     canvas.DrawLine({x, 69}, {x + 28, 69}, c, 3.0);
     const std::string label = modes[k] + " median, 10-90 % band";
-    canvas.DrawText(x + 36, 62, label, Small());
+    canvas.DrawText(x + 36, 62, label, PlotSmallStyle());
     x += 36 + TextSize(label, 2.0).x() + 30;
   }
   return canvas;

@@ -8,6 +8,26 @@
 
 namespace reports {
 
+TextStyle PlotTitleStyle() {
+  TextStyle s;
+  s.scale = 3.0;
+  return s;
+}
+
+TextStyle PlotSmallStyle(Color color) {
+  TextStyle s;
+  s.scale = 2.0;
+  s.color = color;
+  return s;
+}
+
+std::size_t NearestIndex(const Trajectory& t, double stamp) {
+  const auto it = std::lower_bound(t.t_s.begin(), t.t_s.end(), stamp);
+  if (it == t.t_s.end()) return t.size() - 1;
+  const auto k = static_cast<std::size_t>(it - t.t_s.begin());
+  return (k > 0 && stamp - t.t_s[k - 1] < *it - stamp) ? k - 1 : k;
+}
+
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   std::vector<double> ticks;
   if (!(hi > lo) || target < 1) return {lo};

@@ -7,8 +7,16 @@
 #include <vector>
 
 #include "reports/raster.h"
+#include "reports/tum_io.h"
 
 namespace reports {
+
+// Text styles of the figures: titles (scale 3) and labels (scale 2).
+TextStyle PlotTitleStyle();
+TextStyle PlotSmallStyle(Color color = palette::kBlack);
+
+// Index of the pose nearest in time to `stamp` (stamps ascending, t not empty).
+std::size_t NearestIndex(const Trajectory& t, double stamp);
 
 // Round tick values covering [lo, hi] with about `target` steps (1-2-5 steps).
 std::vector<double> NiceTicks(double lo, double hi, int target);

@@ -146,6 +146,12 @@ void Canvas::BlendPixel(int x, int y, Color color, double coverage) {
   p[3] = static_cast<std::uint8_t>(std::lround(out_a * 255.0));
 }
 
+void Canvas::Blit(const Canvas& source, int x, int y) {
+  for (int sy = 0; sy < source.height(); ++sy) {
+    for (int sx = 0; sx < source.width(); ++sx) SetPixel(x + sx, y + sy, source.At(sx, sy));
+  }
+}
+
 void Canvas::FillRect(double x0, double y0, double x1, double y1, Color color) {
   if (x1 < x0) std::swap(x0, x1);
   if (y1 < y0) std::swap(y0, y1);

@@ -71,6 +71,8 @@ class Canvas {
   // Shapes. Widths are in pixels; every shape is blended once per pixel (no double-darkening
   // where polyline segments meet).
   void FillRect(double x0, double y0, double x1, double y1, Color color);
+  // Copies `source` with its top-left corner at (x, y), clipped to this canvas.
+  void Blit(const Canvas& source, int x, int y);
   void StrokeRect(double x0, double y0, double x1, double y1, Color color, double width_px = 1.0);
   void DrawLine(const Eigen::Vector2d& p0,
                 const Eigen::Vector2d& p1,

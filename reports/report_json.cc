@@ -113,6 +113,22 @@ ModeReport ModeFromJson(const Json& j, const std::string& where, const std::stri
   m.rpe.rot_deg = StatsFromJson(At(rpe, "rot_deg", where, p + "rpe."), where, p + "rpe.rot_deg.");
   m.rpe.delta = GetNum(rpe, "delta", where, p + "rpe.");
   m.rpe.unit = GetStr(rpe, "unit", where, p + "rpe.");
+  if (j.contains("rpe_segments")) {  // reports before the segment box plots have none
+    const Json& list = At(j, "rpe_segments", where, p);
+    if (!list.is_array()) Fail(where, p + "rpe_segments", "a list");
+    const std::string sp = p + "rpe_segments[].";
+    for (const Json& e : list) {
+      RpeSegment s;
+      s.length_m = GetNum(e, "length_m", where, sp);
+      s.n = GetInt(e, "n", where, sp);
+      s.min = GetNum(e, "min", where, sp);
+      s.q1 = GetNum(e, "q1", where, sp);
+      s.median = GetNum(e, "median", where, sp);
+      s.q3 = GetNum(e, "q3", where, sp);
+      s.max = GetNum(e, "max", where, sp);
+      m.rpe_segments.push_back(s);
+    }
+  }
   const Json& kitti = At(j, "kitti", where, p);
   m.kitti.t_err_pct = GetOpt(kitti, "t_err_pct", where, p + "kitti.");
   m.kitti.r_err_deg_per_100m = GetOpt(kitti, "r_err_deg_per_100m", where, p + "kitti.");
@@ -259,6 +275,16 @@ Json ToJson(const ModeReport& m) {
   j["ate"] = ToJson(m.ate);
   j["alignment"] = ToJson(m.alignment);
   j["rpe"] = ToJson(m.rpe);
+  j["rpe_segments"] = Json::array();
+  for (const RpeSegment& s : m.rpe_segments) {
+    j["rpe_segments"].push_back({{"length_m", Num(s.length_m)},
+                                 {"n", s.n},
+                                 {"min", Num(s.min)},
+                                 {"q1", Num(s.q1)},
+                                 {"median", Num(s.median)},
+                                 {"q3", Num(s.q3)},
+                                 {"max", Num(s.max)}});
+  }
   j["kitti"] = ToJson(m.kitti);
   j["drift_pct_per_100m"] = Num(m.drift_pct_per_100m);
 

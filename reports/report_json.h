@@ -39,6 +39,16 @@ struct RpeBlock {
   std::string unit = "m";  // "f" (frames) or "m" (metres)
 };
 
+// RPE translation errors over one path length (rpg_trajectory_evaluation's box plots): the
+// quartiles of |translation error| of the pose pairs `length_m` apart along the estimate's path
+// (evo's pair choice, harness/metrics_rpe.h).
+// JSON: {"length_m", "n", "min", "q1", "median", "q3", "max"}.
+struct RpeSegment {
+  double length_m = 0.0;
+  int n = 0;
+  double min = 0.0, q1 = 0.0, median = 0.0, q3 = 0.0, max = 0.0;
+};
+
 // KITTI odometry figures; empty optionals (JSON null) when no 100 m segment fits.
 struct KittiBlock {
   std::optional<double> t_err_pct;
@@ -126,6 +136,7 @@ struct ModeReport {
   AlignmentBlock alignment;
   std::string headline = "aligned";  // "anchored" for modes that use GNSS, else "aligned"
   RpeBlock rpe;
+  std::vector<RpeSegment> rpe_segments;  // 10, 20, 50, 100 m where the path is long enough
   KittiBlock kitti;
   double drift_pct_per_100m = 0.0;
   RowSwitchBlock row_switches;

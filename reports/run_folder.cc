@@ -10,6 +10,7 @@
 
 #include "reports/html.h"
 #include "reports/plots.h"
+#include "reports/plots_run.h"
 
 namespace reports {
 
@@ -45,13 +46,23 @@ void DrawImages(const std::string& dir, const RunFolder& run, const worlds::Worl
   ep.rows = run.errors;
   ep.outages = tp.outages;
   WriteErrorsPng(ep, Join(dir, "errors.png"));
+
+  RunFigures figures;
+  figures.title = fmt::format("{} (seed {})", run.report.scenario, run.report.seed);
+  figures.world = world;
+  figures.truth = run.truth;
+  figures.estimates = run.estimates;
+  figures.errors = run.errors;
+  figures.report = &run.report;
+  WriteRunFigures(figures, dir);
 }
 
 void WriteHtml(const std::string& dir, const RunFolder& run) {
   RunPage page;
   page.report = run.report;
   page.scenario_yaml = run.scenario_yaml;
-  for (const char* img : {"trajectory.png", "errors.png", "scene.png", "map.png"}) {
+  for (const char* img : {"trajectory.png", "error_map.png", "errors.png", "track.png", "poses.png",
+                          "rpe.png", "scene.png", "map.png"}) {
     if (fs::exists(Join(dir, img))) page.images.push_back(img);
   }
   for (const auto& entry : fs::directory_iterator(dir)) {

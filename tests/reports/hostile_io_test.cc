@@ -81,17 +81,18 @@ Trajectory Line(double y) {
 
 TEST(HostileIo, RerunIntoAFolderRemovesThePreviousEstimates) {
   const fs::path dir = Scratch("rerun");
+  const ModeReport empty;  // named: a temporary trips GCC 12's -Wmaybe-uninitialized
   RunFolder three;
   three.truth = Line(0.0);
   for (const char* mode : {"glio", "lio", "lo"}) {
-    three.report.runs.emplace_back(mode, ModeReport{});
+    three.report.runs.emplace_back(mode, empty);
     three.estimates.emplace_back(mode, Line(0.1));
   }
   WriteRunFolder(dir.string(), three, nullptr);
   ASSERT_TRUE(fs::exists(dir / "est_lo.tum"));
   RunFolder one;
   one.truth = Line(0.0);
-  one.report.runs.emplace_back("glio", ModeReport{});
+  one.report.runs.emplace_back("glio", empty);
   one.estimates.emplace_back("glio", Line(0.2));
   WriteRunFolder(dir.string(), one, nullptr);
   EXPECT_TRUE(fs::exists(dir / "est.tum"));
