@@ -64,6 +64,7 @@ void RegisterReplay(CLI::App& app);
 void RegisterWorld(CLI::App& app);
 void RegisterRender(CLI::App& app);
 void RegisterScore(CLI::App& app);
+void RegisterCompare(CLI::App& app);
 void RegisterRealism(CLI::App& app);
 
 }  // namespace app

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app::RegisterWorld(app);
   app::RegisterRender(app);
   app::RegisterScore(app);
+  app::RegisterCompare(app);
   app::RegisterRealism(app);
 
   // Subcommands run inside parse() (their callbacks) and report failure by throwing.

@@ -23,12 +23,8 @@ pre{background:#fff;border:1px solid #ddd;padding:10px;font-size:12px;overflow:a
 .files a{margin-right:14px}
 </style>)";
 
-std::string Num(double v, int decimals) {
-  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("&ndash;");
-}
-
 std::string Opt(const std::optional<double>& v, int decimals, const char* none) {
-  return v ? Num(*v, decimals) : std::string(none);
+  return v ? HtmlNumber(*v, decimals) : std::string(none);
 }
 
 // "n/a" where recovery is not scored, "never" where it did not happen.
@@ -39,21 +35,6 @@ std::string Recovery(const std::optional<double>& v, bool scored) {
 // The headline figure in bold.
 std::string Headline(const std::string& text, bool headline) {
   return headline ? "<b>" + text + "</b>" : text;
-}
-
-std::string WorstRecovery(const ModeReport& m) {
-  std::string worst = "&ndash;";
-  double worst_s = 0.0;
-  for (const OutageScore& o : m.gnss_outages) {
-    if (!o.recovery_scored) {
-      if (worst == "&ndash;") worst = "n/a";
-      continue;
-    }
-    if (!o.recovery_s) return "never";
-    worst_s = std::max(worst_s, *o.recovery_s);
-    worst = Num(worst_s, 2);
-  }
-  return worst;
 }
 
 // Summary table, one row per mode: anchored and aligned ATE side by side, the headline in bold,
@@ -78,7 +59,7 @@ std::string RunSummaryTable(const RunReport& r) {
     const bool anchored = m.headline == "anchored";
     const std::string rot_aligned = m.alignment.ill_conditioned
                                         ? std::string("<span class=\"fail\">ill-conditioned</span>")
-                                        : Headline(Num(m.ate.rot_deg.rmse, 3), !anchored);
+                                        : Headline(HtmlNumber(m.ate.rot_deg.rmse, 3), !anchored);
     if (m.alignment.ill_conditioned) {
       warnings += fmt::format("<p class=\"fail\">warning: {}: {}</p>\n", HtmlEscape(mode),
                               HtmlEscape(m.alignment.warning));
@@ -88,18 +69,20 @@ std::string RunSummaryTable(const RunReport& r) {
         "<td>{} (per {} {})</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{} ({} at headlands)</td><td>{:.1f} %</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{} / {}</td><td>{}</td><td>{}</td><td>{} ({})</td><td class=\"{}\">{}</td></tr>\n",
-        HtmlEscape(mode), Headline(Num(m.ate_anchored.trans_m.rmse, 3), anchored),
-        Headline(Num(m.ate.trans_m.rmse, 3), !anchored), HtmlEscape(m.align),
-        Num(m.Headline().trans_m.max, 3), Headline(Num(m.ate_anchored.rot_deg.rmse, 3), anchored),
-        rot_aligned, Num(m.rpe.trans_m.rmse, 3), Num(m.rpe.delta, 1), HtmlEscape(m.rpe.unit),
-        Num(m.rpe.rot_deg.rmse, 3), Opt(m.kitti.t_err_pct, 3, "&ndash;"),
-        Opt(m.kitti.r_err_deg_per_100m, 3, "&ndash;"), Num(m.drift_pct_per_100m, 3),
+        HtmlEscape(mode), Headline(HtmlNumber(m.ate_anchored.trans_m.rmse, 3), anchored),
+        Headline(HtmlNumber(m.ate.trans_m.rmse, 3), !anchored), HtmlEscape(m.align),
+        HtmlNumber(m.Headline().trans_m.max, 3),
+        Headline(HtmlNumber(m.ate_anchored.rot_deg.rmse, 3), anchored), rot_aligned,
+        HtmlNumber(m.rpe.trans_m.rmse, 3), HtmlNumber(m.rpe.delta, 1), HtmlEscape(m.rpe.unit),
+        HtmlNumber(m.rpe.rot_deg.rmse, 3), Opt(m.kitti.t_err_pct, 3, "&ndash;"),
+        Opt(m.kitti.r_err_deg_per_100m, 3, "&ndash;"), HtmlNumber(m.drift_pct_per_100m, 3),
         m.row_switches.count, m.row_switches.headland_count,
-        100.0 * m.row_switches.row_correct_fraction, Num(m.row_switches.lateral_err_m.rmse, 3),
-        m.gnss_outages.size(), WorstRecovery(m), Num(m.timing.scan_ms_median, 1),
-        Num(m.timing.scan_ms_p95, 1), Num(m.timing.realtime_factor, 2),
-        Num(m.memory.local_map_mb_max, 1), m.memory.keyframes, Num(m.memory.keyframe_map_mb, 1),
-        m.passed ? "pass" : "fail", m.passed ? "pass" : "FAIL");
+        100.0 * m.row_switches.row_correct_fraction,
+        HtmlNumber(m.row_switches.lateral_err_m.rmse, 3), m.gnss_outages.size(), WorstRecovery(m),
+        HtmlNumber(m.timing.scan_ms_median, 1), HtmlNumber(m.timing.scan_ms_p95, 1),
+        HtmlNumber(m.timing.realtime_factor, 2), HtmlNumber(m.memory.local_map_mb_max, 1),
+        m.memory.keyframes, HtmlNumber(m.memory.keyframe_map_mb, 1), m.passed ? "pass" : "fail",
+        m.passed ? "pass" : "FAIL");
   }
   h += "</table>\n<p class=\"meta\">bold: the headline figure (anchored ATE for modes that "
        "use GNSS, aligned for the others). Anchored: no alignment, the estimate starts on the "
@@ -125,21 +108,47 @@ std::string SweepGridTable(const std::vector<SweepGridRow>& grid) {
     h += fmt::format(
         "<td>{}</td><td>{}</td><td>{} [{}, {}]</td><td>{} [{}, {}]</td><td>{}</td>"
         "<td class=\"{}\">{} of {}</td></tr>\n",
-        HtmlEscape(g.mode), g.seeds, Num(g.ate_median_m, 3), Num(g.ate_p10_m, 3),
-        Num(g.ate_p90_m, 3), Num(g.outage_median_m, 3), Num(g.outage_p10_m, 3),
-        Num(g.outage_p90_m, 3), recovery, g.passed == g.seeds ? "pass" : "fail", g.passed, g.seeds);
+        HtmlEscape(g.mode), g.seeds, HtmlNumber(g.ate_median_m, 3), HtmlNumber(g.ate_p10_m, 3),
+        HtmlNumber(g.ate_p90_m, 3), HtmlNumber(g.outage_median_m, 3), HtmlNumber(g.outage_p10_m, 3),
+        HtmlNumber(g.outage_p90_m, 3), recovery, g.passed == g.seeds ? "pass" : "fail", g.passed,
+        g.seeds);
   }
   return h + "</table>\n";
 }
 
-std::string Head(const std::string& title) {
+}  // namespace
+
+std::string HtmlNumber(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("&ndash;");
+}
+
+std::string HtmlHead(const std::string& title) {
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       "<title>{}</title>\n{}\n</head><body>\n",
       HtmlEscape(title), kStyle);
 }
 
-}  // namespace
+std::string WorstRecovery(const ModeReport& m) {
+  std::string worst = "&ndash;";
+  double worst_s = 0.0;
+  for (const OutageScore& o : m.gnss_outages) {
+    if (!o.recovery_scored) {
+      if (worst == "&ndash;") worst = "n/a";
+      continue;
+    }
+    if (!o.recovery_s) return "never";
+    worst_s = std::max(worst_s, *o.recovery_s);
+    worst = HtmlNumber(worst_s, 2);
+  }
+  return worst;
+}
+
+double WorstOutageError(const ModeReport& m) {
+  double worst = 0.0;
+  for (const OutageScore& o : m.gnss_outages) worst = std::max(worst, o.max_error_m);
+  return worst;
+}
 
 std::string HtmlEscape(const std::string& text) {
   std::string out;
@@ -167,7 +176,7 @@ std::string HtmlEscape(const std::string& text) {
 
 std::string RenderRunHtml(const RunPage& page) {
   const RunReport& r = page.report;
-  std::string h = Head(fmt::format("glio run: {}", r.scenario));
+  std::string h = HtmlHead(fmt::format("glio run: {}", r.scenario));
   h += fmt::format(
       "<h1>Run: {}</h1>\n<p class=\"meta\">seed {} &middot; git {} &middot; {} "
       "&middot; checks: <span class=\"{}\">{}</span></p>\n",
@@ -191,9 +200,10 @@ std::string RenderRunHtml(const RunPage& page) {
       h += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td class=\"{}\">{}</td></tr>\n",
-          HtmlEscape(mode), HtmlEscape(o.cause), Num(o.start_s, 1), Num(o.duration_s, 1),
-          Num(o.max_error_m, 3), Num(o.error_at_end_m, 3), HtmlEscape(o.return_status),
-          Num(o.recovery_threshold_m, 3), o.recovery_s || !o.recovery_scored ? "" : "fail",
+          HtmlEscape(mode), HtmlEscape(o.cause), HtmlNumber(o.start_s, 1),
+          HtmlNumber(o.duration_s, 1), HtmlNumber(o.max_error_m, 3),
+          HtmlNumber(o.error_at_end_m, 3), HtmlEscape(o.return_status),
+          HtmlNumber(o.recovery_threshold_m, 3), o.recovery_s || !o.recovery_scored ? "" : "fail",
           Recovery(o.recovery_s, o.recovery_scored));
     }
   }
@@ -204,8 +214,8 @@ std::string RenderRunHtml(const RunPage& page) {
       h += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
           "</tr>\n",
-          HtmlEscape(mode), Num(e.t_start_s, 2), Num(e.t_end_s, 2), e.true_row, e.est_row,
-          e.at_headland ? "yes" : "no");
+          HtmlEscape(mode), HtmlNumber(e.t_start_s, 2), HtmlNumber(e.t_end_s, 2), e.true_row,
+          e.est_row, e.at_headland ? "yes" : "no");
     }
   }
   h += "</table>\n";
@@ -252,7 +262,7 @@ std::string FormatSweepCsv(const std::vector<SweepRow>& rows) {
 }
 
 std::string RenderSweepHtml(const SweepPage& page) {
-  std::string h = Head(page.title);
+  std::string h = HtmlHead(page.title);
   h += fmt::format("<h1>{}</h1>\n<p class=\"meta\">{} run(s) &times; mode</p>\n",
                    HtmlEscape(page.title), page.rows.size());
   h += "<h2>Figures</h2>\n";
@@ -277,12 +287,14 @@ std::string RenderSweepHtml(const SweepPage& page) {
         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td><td class=\"{}\">{}</td></tr>\n",
         r.seed, HtmlEscape(r.mode),
-        Headline(Num(r.ate_anchored_trans_rmse_m, 3), r.headline == "anchored"),
-        Headline(Num(r.ate_trans_rmse_m, 3), r.headline != "anchored"), HtmlEscape(r.align),
-        Num(r.ate_anchored_rot_rmse_deg, 3),
-        r.alignment_ill_conditioned ? std::string("ill-conditioned") : Num(r.ate_rot_rmse_deg, 3),
-        r.row_switches, Num(r.max_outage_error_m, 3), Recovery(r.recovery_s, r.recovery_scored),
-        r.passed ? "pass" : "fail", r.passed ? "pass" : "FAIL");
+        Headline(HtmlNumber(r.ate_anchored_trans_rmse_m, 3), r.headline == "anchored"),
+        Headline(HtmlNumber(r.ate_trans_rmse_m, 3), r.headline != "anchored"), HtmlEscape(r.align),
+        HtmlNumber(r.ate_anchored_rot_rmse_deg, 3),
+        r.alignment_ill_conditioned ? std::string("ill-conditioned")
+                                    : HtmlNumber(r.ate_rot_rmse_deg, 3),
+        r.row_switches, HtmlNumber(r.max_outage_error_m, 3),
+        Recovery(r.recovery_s, r.recovery_scored), r.passed ? "pass" : "fail",
+        r.passed ? "pass" : "FAIL");
   }
   h += "</table>\n</body></html>\n";
   return h;

@@ -71,4 +71,12 @@ std::string FormatSweepCsv(const std::vector<SweepRow>& rows);
 // Escapes &, <, >, " for HTML text and attributes.
 std::string HtmlEscape(const std::string& text);
 
+// Pieces shared by the pages: the <head> with the style sheet and the opening <body>; a number
+// with `decimals` (an en dash when not finite); a mode's worst recovery ("never", "n/a" where
+// not scored, an en dash without outages); its worst outage error (0 without outages).
+std::string HtmlHead(const std::string& title);
+std::string HtmlNumber(double v, int decimals);
+std::string WorstRecovery(const ModeReport& m);
+double WorstOutageError(const ModeReport& m);
+
 }  // namespace reports
