@@ -47,7 +47,7 @@ void Ablate(const RealismArgs& args, const harness::Scenario& base, const std::s
   harness::Progress progress("ablation " + base.name, static_cast<double>(plan.runs.size()),
                              "runs");
   const harness::SweepOutcome outcome =
-      harness::RunSweep(plan, options, [&](int done, int) { progress.Update(done); });
+      harness::RunSweep(plan, options, [&](double done, int) { progress.Update(done); });
   progress.Finish();
   const std::vector<harness::AblationRow> rows = harness::WriteAblationReport(plan, out, base.name);
   for (const harness::AblationRow& r : rows) {

@@ -95,7 +95,7 @@ harness::SweepOutcome RunOnBackend(const SweepArgs& args,
     events.message = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
     outcome = harness::RunSlurmSweep(plan, title, options, slurm, events);
   } else {
-    outcome = harness::RunSweep(plan, options, [&](int done, int) { progress.Update(done); });
+    outcome = harness::RunSweep(plan, options, [&](double done, int) { progress.Update(done); });
   }
   if (!args.slurm.dry_run) progress.Finish();
   return outcome;

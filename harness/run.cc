@@ -163,12 +163,23 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   LoopOptions loop_options;
   loop_options.modes = modes;
   loop_options.in_process = options.in_process;
-  if (!options.quiet) {
-    loop_options.on_progress = [&](double sim_t, double wall_s) {
+  // progress.txt ("sim_s_done sim_s_total"), about once a wall second, lets a sweep show the
+  // progress within its running children; it is removed when the folder is written.
+  const std::string progress_file = (fs::path(options.out_dir) / kRunProgressFile).string();
+  double last_written_s = -1.0;
+  loop_options.on_progress = [&](double sim_t, double wall_s) {
+    if (!options.quiet) {
       progress.Update(sim_t, fmt::format("RTF {:.1f}x", wall_s > 0 ? sim_t / wall_s : 0.0));
-    };
-  }
+    }
+    if (wall_s - last_written_s >= 1.0) {
+      last_written_s = wall_s;
+      reports::WriteFileAtomic(progress_file,
+                               fmt::format("{:.3f} {:.3f}\n", sim_t, scenario.duration_s));
+    }
+  };
   outcome.loop = RunLoop(scenario, loop_options);
+  reports::WriteFileAtomic(
+      progress_file, fmt::format("{:.3f} {:.3f}\n", scenario.duration_s, scenario.duration_s));
   const LoopResult& loop = outcome.loop;
   if (!options.quiet) {
     progress.Finish(fmt::format("RTF {:.1f}x", loop.sim_s / std::max(loop.wall_s, 1e-9)));
@@ -220,6 +231,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   folder.errors = std::move(all_errors);
   folder.scenario_yaml = ScenarioToYaml(scenario);
   reports::WriteRunFolder(options.out_dir, folder, options.images ? &loop.world : nullptr);
+  fs::remove(progress_file);
 
   if (!options.quiet) {
     std::fputs(FormatSummaryTable(report).c_str(), stdout);

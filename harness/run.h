@@ -11,6 +11,9 @@
 
 namespace harness {
 
+// Written into the run folder while the loop runs: "sim_s_done sim_s_total".
+inline constexpr const char* kRunProgressFile = "progress.txt";
+
 struct RunOptions {
   std::string out_dir;             // run folder (created)
   std::vector<std::string> modes;  // empty: the scenario's run.modes

@@ -11,11 +11,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 #include "harness/scenario_error.h"
 
@@ -167,9 +169,16 @@ bool RunIsComplete(const std::string& run_dir) {
          report.contains("runs");
 }
 
+double RunFractionDone(const std::string& run_dir) {
+  std::ifstream in(fs::path(run_dir) / "progress.txt");
+  double done = 0.0, total = 0.0;
+  if (!(in >> done >> total) || !(total > 0.0)) return 0.0;
+  return std::clamp(done / total, 0.0, 1.0);
+}
+
 SweepOutcome RunSweep(const SweepPlan& plan,
                       const SweepOptions& options,
-                      const std::function<void(int, int)>& on_progress) {
+                      const std::function<void(double, int)>& on_progress) {
   SweepOutcome outcome;
   outcome.total = static_cast<int>(plan.runs.size());
   const fs::path runs_root = fs::path(options.out_dir) / "runs";
@@ -223,9 +232,18 @@ SweepOutcome RunSweep(const SweepPlan& plan,
       running[pid] = run;
     }
     if (running.empty()) break;
-    // Wait for any child.
+    // Wait for any child, showing the progress within the running ones meanwhile.
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    pid_t pid = 0;
+    while ((pid = waitpid(-1, &status, WNOHANG)) == 0) {
+      if (on_progress) {
+        double partial = 0.0;
+        for (const auto& [p, r] : running)
+          partial += RunFractionDone((runs_root / r->name).string());
+        on_progress(done + partial, outcome.total);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
     if (pid < 0) break;
     auto it = running.find(pid);
     if (it == running.end()) continue;

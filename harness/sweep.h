@@ -69,9 +69,14 @@ struct SweepOutcome {
 };
 
 // Runs every incomplete run of the plan with up to `jobs` children at a time; `on_progress`
-// is called after each finished child with (done, total).
+// is called about every 0.2 s with the runs done so far, counting each running child by the
+// share of its simulated time done (its progress.txt), and the total.
 SweepOutcome RunSweep(const SweepPlan& plan,
                       const SweepOptions& options,
-                      const std::function<void(int done, int total)>& on_progress);
+                      const std::function<void(double done, int total)>& on_progress);
+
+// The share in [0, 1] of a running child's simulated time done, from its progress.txt; 0 when
+// there is none yet or it cannot be read.
+double RunFractionDone(const std::string& run_dir);
 
 }  // namespace harness

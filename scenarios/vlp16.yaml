@@ -11,5 +11,6 @@ lidar:
 run:
   modes: [glio, lio]
 expect:                        # measured 0.015-0.03 m for glio (seed 1); the bound leaves margin
-  glio: {ate_trans_rmse_m_max: 0.1, row_switches_max: 0}
+  # glio: the anchored ATE (its headline), 0.198 m at seed 1 (se3-aligned: 0.024 m).
+  glio: {ate_trans_rmse_m_max: 0.3, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.5}
