@@ -91,6 +91,17 @@ Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double 
   return T;
 }
 
+reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
+                                        const reports::Trajectory& in) {
+  reports::Trajectory out;
+  out.Reserve(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Eigen::Isometry3d T = T_a_b * in.Pose(i);
+    out.Push(in.t_s[i], T.translation(), Eigen::Quaterniond(T.linear()));
+  }
+  return out;
+}
+
 Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
                                 const reports::Trajectory& estimate_world) {
   if (truth.empty() || estimate_world.empty()) return Eigen::Isometry3d::Identity();

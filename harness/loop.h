@@ -82,6 +82,10 @@ sim::SimSetup MakeSimSetup(const Scenario& scenario);
 Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
                                 const reports::Trajectory& estimate_world);
 
+// Every pose of `in` (frame b) mapped into frame a: T_a_b * pose.
+reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
+                                        const reports::Trajectory& in);
+
 // Truth pose at time t_s (linear/slerp interpolation, clamped at the ends).
 Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double t_s);
 

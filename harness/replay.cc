@@ -222,16 +222,6 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
 
 namespace {
 
-reports::Trajectory Transformed(const reports::Trajectory& in, const Eigen::Isometry3d& T_a_world) {
-  reports::Trajectory out;
-  out.Reserve(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const Eigen::Isometry3d T = T_a_world * in.Pose(i);
-    out.Push(in.t_s[i], T.translation(), Eigen::Quaterniond(T.linear()));
-  }
-  return out;
-}
-
 // "quick seed 7" (the source `glio record` writes) -> 7.
 std::uint64_t SeedOf(const std::string& source) {
   const auto at = source.rfind(" seed ");
@@ -298,9 +288,9 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   const std::string mode = fusion::ToString(config.mode);
   // Anchor as the loop does: the first estimated pose onto the truth at its time.
   score.anchored = !gt.empty() && !result.estimate_world.empty();
-  score.estimate =
-      score.anchored ? Transformed(result.estimate_world, AnchorToTruth(gt, result.estimate_world))
-                     : result.estimate_world;
+  score.estimate = score.anchored ? TransformTrajectory(AnchorToTruth(gt, result.estimate_world),
+                                                        result.estimate_world)
+                                  : result.estimate_world;
 
   reports::RunReport& report = score.report;
   report.scenario = result.metadata.source.empty()

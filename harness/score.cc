@@ -83,14 +83,7 @@ std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario) {
 
 reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
                                   const reports::Trajectory& estimate) {
-  const Eigen::Isometry3d T = AnchorToTruth(truth, estimate);
-  reports::Trajectory out;
-  out.Reserve(estimate.size());
-  for (std::size_t i = 0; i < estimate.size(); ++i) {
-    const Eigen::Isometry3d pose = T * estimate.Pose(i);
-    out.Push(estimate.t_s[i], pose.translation(), Eigen::Quaterniond(pose.rotation()));
-  }
-  return out;
+  return TransformTrajectory(AnchorToTruth(truth, estimate), estimate);
 }
 
 FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder& folder) {
