@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/cli_common.h"
+#include "harness/mode_traits.h"
 #include "harness/scenario_error.h"
 #include "harness/score.h"
 #include "reports/tum_io.h"
@@ -21,17 +22,6 @@ struct ScoreArgs {
   std::vector<std::string> estimates;  // NAME=EST.tum
 };
 
-// A mode name is a file-name part (est_<name>.tum) and a JSON key.
-bool ValidName(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
-
 harness::ExtraEstimate ReadEstimate(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos) {
@@ -39,7 +29,7 @@ harness::ExtraEstimate ReadEstimate(const std::string& spec) {
   }
   harness::ExtraEstimate x;
   x.name = spec.substr(0, eq);
-  if (!ValidName(x.name)) {
+  if (!harness::IsValidModeName(x.name)) {
     throw ExitError(2, fmt::format("glio score: '{}': the name must be 1-64 letters, digits, _ or "
                                    "- (got '{}')",
                                    spec, x.name));

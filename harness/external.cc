@@ -2,11 +2,10 @@
 #include "harness/external.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fmt/format.h>
 
 #include <chrono>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <thread>
 
 #include "harness/dataset_record.h"
+#include "harness/mode_traits.h"
 #include "harness/scenario_error.h"
 #include "harness/subprocess.h"
 #include "reports/tum_io.h"
@@ -99,12 +99,8 @@ ExternalEstimator ParseExternal(const std::string& spec) {
   }
   e.name = spec.substr(0, eq);
   e.command = spec.substr(eq + 1);
-  for (const char c : e.name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
-    if (!ok || e.name.size() > 64) {
-      throw InputError("--external " + spec + ": the name must be 1-64 letters, digits, _ or -");
-    }
+  if (!IsValidModeName(e.name)) {
+    throw InputError("--external " + spec + ": the name must be 1-64 letters, digits, _ or -");
   }
   if (e.command.find("{out}") == std::string::npos) {
     throw InputError("--external " + spec +

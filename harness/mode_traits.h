@@ -23,6 +23,18 @@ inline ModeTraits TraitsOf(const std::string& mode) {
   return {true, true};
 }
 
+// A name for a mode the user adds (--external, glio score): 1-64 letters, digits, _ or -, as it
+// becomes a file-name part (est_<name>.tum) and a JSON key.
+inline bool IsValidModeName(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 // posyaw for modes with an IMU, se3 otherwise (evo's -a for LiDAR-only odometry).
 inline AlignMode DefaultAlignment(const ModeTraits& traits) {
   return traits.uses_imu ? AlignMode::kPosYaw : AlignMode::kSe3;
