@@ -1,5 +1,6 @@
 // glio sweep: run a scenario over a grid of parameter values and seeds, in parallel child
 // processes or as one Slurm job array, resumably; collect sweep.csv, sweep.png and index.html.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <climits>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "app/cli_common.h"
+#include "harness/external.h"
 #include "harness/progress.h"
 #include "harness/scenario_error.h"
 #include "harness/scenario_loader.h"
@@ -31,6 +33,7 @@ struct SweepArgs {
   std::string backend = "local";
   std::string collect_dir;
   harness::SlurmOptions slurm;
+  ExternalArgs external;
   std::vector<CLI::Option*> slurm_only;  // the options that only --backend slurm takes
   std::vector<CLI::Option*> grid;        // the options --collect does not take
 };
@@ -42,6 +45,15 @@ harness::SweepPlan PlanSweep(const SweepArgs& args, const harness::Scenario& bas
   for (const std::string& spec : args.vary) axes.push_back(harness::ParseVary(spec));
   harness::SweepPlan plan =
       harness::BuildSweepPlan(args.scenario.path, args.scenario.sets, axes, args.seeds, base.seed);
+  for (const std::string& spec : args.external.specs) {
+    harness::ParseExternal(spec);  // exit 2 before anything runs
+    plan.run_args.insert(plan.run_args.end(), {"--external", spec});
+  }
+  if (!args.external.specs.empty()) {
+    plan.run_args.insert(plan.run_args.end(),
+                         {"--external-format", args.external.format, "--external-time-limit",
+                          fmt::format("{}", args.external.time_limit_s)});
+  }
   for (const harness::SweepRun& run : plan.runs) {
     std::vector<std::string> sets = plan.base_sets;
     for (const auto& [key, value] : run.sets) sets.push_back(key + "=" + value);
@@ -83,10 +95,21 @@ harness::SweepOutcome RunOnBackend(const SweepArgs& args,
     events.message = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
     outcome = harness::RunSlurmSweep(plan, title, options, slurm, events);
   } else {
-    outcome = harness::RunSweep(plan, options, [&](int done, int) { progress.Update(done); });
+    outcome = harness::RunSweep(plan, options, [&](double done, int) { progress.Update(done); });
   }
   if (!args.slurm.dry_run) progress.Finish();
   return outcome;
+}
+
+// The modes that missed a check, as sweep.csv and index.html mark them (passed = 0, FAIL).
+void PrintFailedModes(const harness::SweepSummary& summary) {
+  if (summary.failed_modes.empty()) {
+    std::printf("every mode of every run met its checks\n");
+    return;
+  }
+  std::printf("%zu mode(s) missed a check (FAIL in sweep.csv and index.html):\n",
+              summary.failed_modes.size());
+  for (const std::string& m : summary.failed_modes) std::printf("FAIL %s\n", m.c_str());
 }
 
 void Sweep(const SweepArgs& args) {
@@ -115,9 +138,10 @@ void Sweep(const SweepArgs& args) {
   harness::WriteSweepPlanFile(plan, base.name, options.out_dir);
   const harness::SweepOutcome outcome = RunOnBackend(args, plan, options, base.name);
   if (args.slurm.dry_run) return;
-  const int rows = harness::WriteSweepReport(plan, options.out_dir, base.name);
+  const harness::SweepSummary summary = harness::WriteSweepReport(plan, options.out_dir, base.name);
   std::printf("%d runs done (%d already complete), %d failed; sweep.csv has %d rows\n", outcome.ran,
-              outcome.skipped, outcome.failed, rows);
+              outcome.skipped, outcome.failed, summary.rows);
+  PrintFailedModes(summary);
   for (std::size_t i = 0; i < outcome.failed_runs.size(); ++i) {
     const std::string& name = outcome.failed_runs[i];
     std::printf("FAILED %s: %s (see %s/runs/%s/run.log)\n", name.c_str(),
@@ -138,7 +162,8 @@ void Collect(const SweepArgs& args) {
   const harness::CollectOutcome outcome = harness::CollectSweep(args.collect_dir);
   std::printf("collected %s: %d of %d runs complete; sweep.csv has %d rows\n",
               outcome.title.c_str(), outcome.total - static_cast<int>(outcome.missing.size()),
-              outcome.total, outcome.rows);
+              outcome.total, outcome.summary.rows);
+  PrintFailedModes(outcome.summary);
   for (const std::string& name : outcome.missing) {
     std::printf("MISSING %s (no complete %s/runs/%s/report.json)\n", name.c_str(),
                 args.collect_dir.c_str(), name.c_str());
@@ -214,6 +239,7 @@ void RegisterSweep(CLI::App& app) {
                            ->check(CLI::IsMember({"local", "slurm"})));
   AddSlurmOptions(cmd, args.get());
   for (CLI::Option* o : args->slurm_only) args->grid.push_back(o);
+  AddExternalArgs(cmd, &args->external);
   cmd->add_option("--collect", args->collect_dir,
                   "Only aggregate the sweep folder DIR (runs produced elsewhere, copied back)")
       ->type_name("DIR");

@@ -22,7 +22,10 @@ TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
   m.gt_matched = gt.Select(m.association.gt_index);
   m.est_matched = est.Select(m.association.est_index);
   m.est_aligned = AlignTrajectory(m.gt_matched, m.est_matched, options.align, &m.alignment);
+  m.condition =
+      AlignmentConditionOf(m.est_matched.position_m, m.gt_matched.position_m, options.align);
   m.ate = ComputeAte(m.gt_matched, m.est_aligned);
+  m.ate_anchored = ComputeAte(m.gt_matched, m.est_matched);
   m.rpe = ComputeRpe(m.gt_matched, m.est_aligned, options.rpe_delta, options.rpe_unit);
   m.kitti = ComputeKitti(m.gt_matched, m.est_aligned);
   return m;
@@ -39,15 +42,51 @@ int LatestEpoch(const std::vector<GnssEpochRecord>& epochs, double t) {
 
 }  // namespace
 
-RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& options) {
+std::vector<reports::RpeSegment> ComputeRpeSegments(const Trajectory& gt, const Trajectory& est) {
+  std::vector<reports::RpeSegment> out;
+  for (const double length_m : {10.0, 20.0, 50.0, 100.0}) {
+    const RpeErrors e = ComputeRpeErrors(gt, est, length_m, RpeUnit::kMeters);
+    if (e.trans_m.empty()) continue;
+    reports::RpeSegment s;
+    s.length_m = length_m;
+    s.n = static_cast<int>(e.trans_m.size());
+    s.min = *std::min_element(e.trans_m.begin(), e.trans_m.end());
+    s.q1 = Quantile(e.trans_m, 0.25);
+    s.median = Quantile(e.trans_m, 0.5);
+    s.q3 = Quantile(e.trans_m, 0.75);
+    s.max = *std::max_element(e.trans_m.begin(), e.trans_m.end());
+    out.push_back(s);
+  }
+  return out;
+}
+
+reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c) {
+  reports::AlignmentBlock b;
+  b.singular_values = {c.singular_values[0], c.singular_values[1], c.singular_values[2]};
+  b.spread_ratio = c.spread_ratio;
+  b.ill_conditioned = c.ill_conditioned;
+  b.warning = c.warning;
+  return b;
+}
+
+RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& mode_options) {
   RunMetrics out;
   const Trajectory& truth = *inputs.truth;
   const Trajectory& estimate = *inputs.estimate;
+  const ModeTraits traits = inputs.traits ? *inputs.traits : TraitsOf(inputs.mode);
+  MetricsOptions options = mode_options;
+  if (options.align_by_mode) options.align = DefaultAlignment(traits);
+  options.outages.score_recovery = traits.uses_gnss;
   out.trajectory = EvaluateTrajectories(truth, estimate, options);
   const TrajectoryMetrics& tm = out.trajectory;
   reports::ModeReport& r = out.report;
+  r.headline = traits.uses_gnss ? "anchored" : "aligned";
+  r.ate_anchored = tm.ate_anchored;
+  r.align = ToString(options.align);
+  r.alignment = ToAlignmentBlock(tm.condition);
   r.ate = tm.ate;
   r.rpe = tm.rpe;
+  r.rpe_segments = ComputeRpeSegments(tm.gt_matched, tm.est_matched);
   r.kitti = tm.kitti;
   r.matched_poses = static_cast<int>(tm.association.size());
 

@@ -12,6 +12,7 @@
 #include "harness/progress.h"
 #include "harness/run_images.h"
 #include "harness/scenario_loader.h"
+#include "harness/score.h"
 #include "reports/run_folder.h"
 
 namespace harness {
@@ -20,22 +21,52 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario) {
-  std::vector<OutageInterval> out;
-  for (const sim::GnssOutage& o : scenario.gnss.outages) {
-    if (o.duration_s <= 0.0) continue;
-    OutageInterval interval;
-    interval.start_s = o.start_s;
-    interval.end_s = o.start_s + o.duration_s;
-    interval.cause = "scheduled";
-    out.push_back(interval);
+// The metrics of one mode of the loop; a built-in core's counters and fault scores too. An
+// in-process estimator that cannot be scored (fewer than 3 poses near the truth in time) is a
+// failed mode with the reason, not a failed run.
+RunMetrics ScoreModeRun(const LoopResult& loop,
+                        const ModeRun& run,
+                        const std::vector<OutageInterval>& scheduled,
+                        std::vector<std::string>* failed_checks) {
+  RunInputs inputs;
+  inputs.mode = run.mode;
+  inputs.truth = &loop.truth;
+  inputs.estimate = &run.estimate_orchard;
+  inputs.lanes = &loop.world.lanes;
+  inputs.gnss = run.gnss;
+  inputs.scheduled_outages = scheduled;
+  inputs.scan_ms = run.scan_ms;
+  inputs.wall_s = loop.wall_s;
+  inputs.sim_s = loop.sim_s;
+  if (!run.built_in) {
+    try {
+      return ComputeRunMetrics(inputs, MetricsOptions{});
+    } catch (const AlignmentError& e) {
+      RunMetrics failed;
+      failed.report.failure = e.what();
+      failed.report.passed = false;
+      return failed;
+    }
   }
-  return out;
+  RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
+  FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
+  // Injected faults beside what the core counted, with error and recovery per fault.
+  AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, &m.report.faults,
+                     failed_checks);
+  return m;
 }
 
 }  // namespace
 
 std::string GitCommit() { return GLIO_GIT_COMMIT; }
+
+bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks) {
+  const std::string prefix = mode + ": ";
+  for (const std::string& f : failed_checks) {
+    if (f.compare(0, prefix.size(), prefix) == 0) return true;
+  }
+  return false;
+}
 
 nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& f,
                                   const std::vector<fusion::ScanRecord>& records) {
@@ -91,12 +122,13 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
     if (!ok)
       failed->push_back(fmt::format("{}: {} = {:.4g} exceeds {:.4g}", mode, key, value, limit));
   };
+  // The headline ATE: anchored for modes that use GNSS, aligned for the others.
   if (expect.ate_trans_rmse_m_max >= 0.0) {
-    const double v = report.ate.trans_m.rmse;
+    const double v = report.Headline().trans_m.rmse;
     check("ate_trans_rmse_m_max", expect.ate_trans_rmse_m_max, v, v <= expect.ate_trans_rmse_m_max);
   }
   if (expect.ate_rot_rmse_deg_max >= 0.0) {
-    const double v = report.ate.rot_deg.rmse;
+    const double v = report.Headline().rot_deg.rmse;
     check("ate_rot_rmse_deg_max", expect.ate_rot_rmse_deg_max, v, v <= expect.ate_rot_rmse_deg_max);
   }
   if (expect.row_switches_max >= 0) {
@@ -111,11 +143,12 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
           worst <= expect.outage_max_error_m_max);
   }
   if (expect.recovery_s_max >= 0.0) {
-    // Canopy outages at the run's end cannot recover within it: only scheduled ones count.
+    // Canopy outages at the run's end cannot recover within it: only scheduled ones count, and
+    // only where recovery is scored (modes that use GNSS).
     double worst = 0.0;
     bool never = false;
     for (const reports::OutageScore& o : report.gnss_outages) {
-      if (o.cause != "scheduled") continue;
+      if (o.cause != "scheduled" || !o.recovery_scored) continue;
       if (!o.recovery_s) {
         never = true;
       } else {
@@ -128,35 +161,6 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
   return j;
 }
 
-std::string FormatSummaryTable(const reports::RunReport& report) {
-  std::string out =
-      fmt::format("{:<5} {:>10} {:>9} {:>10} {:>9} {:>6} {:>9} {:>9} {:>8}\n", "mode", "ATE m",
-                  "ATE deg", "RPE m/1m", "drift %", "rows", "outage m", "recov s", "scan ms");
-  for (const auto& [mode, r] : report.runs) {
-    double outage_max = 0.0;
-    double recovery = 0.0;
-    bool never = false;
-    for (const reports::OutageScore& o : r.gnss_outages) {
-      outage_max = std::max(outage_max, o.max_error_m);
-      if (o.recovery_s) {
-        recovery = std::max(recovery, *o.recovery_s);
-      } else {
-        never = true;
-      }
-    }
-    out +=
-        fmt::format("{:<5} {:>10.4f} {:>9.3f} {:>10.4f} {:>9.3f} {:>6} {:>9} {:>9} {:>8.2f}\n",
-                    mode, r.ate.trans_m.rmse, r.ate.rot_deg.rmse, r.rpe.trans_m.rmse,
-                    r.drift_pct_per_100m, r.row_switches.count,
-                    r.gnss_outages.empty() ? std::string("-") : fmt::format("{:.3f}", outage_max),
-                    r.gnss_outages.empty() ? std::string("-")
-                    : never                ? std::string("never")
-                                           : fmt::format("{:.2f}", recovery),
-                    r.timing.scan_ms_median);
-  }
-  return out;
-}
-
 RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunOutcome outcome;
   const std::vector<std::string> modes = options.modes.empty() ? scenario.modes : options.modes;
@@ -166,12 +170,24 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   Progress progress("run " + scenario.name, scenario.duration_s, "sim s");
   LoopOptions loop_options;
   loop_options.modes = modes;
-  if (!options.quiet) {
-    loop_options.on_progress = [&](double sim_t, double wall_s) {
+  loop_options.in_process = options.in_process;
+  // progress.txt ("sim_s_done sim_s_total"), about once a wall second, lets a sweep show the
+  // progress within its running children; it is removed when the folder is written.
+  const std::string progress_file = (fs::path(options.out_dir) / kRunProgressFile).string();
+  double last_written_s = -1.0;
+  loop_options.on_progress = [&](double sim_t, double wall_s) {
+    if (!options.quiet) {
       progress.Update(sim_t, fmt::format("RTF {:.1f}x", wall_s > 0 ? sim_t / wall_s : 0.0));
-    };
-  }
+    }
+    if (wall_s - last_written_s >= 1.0) {
+      last_written_s = wall_s;
+      reports::WriteFileAtomic(progress_file,
+                               fmt::format("{:.3f} {:.3f}\n", sim_t, scenario.duration_s));
+    }
+  };
   outcome.loop = RunLoop(scenario, loop_options);
+  reports::WriteFileAtomic(
+      progress_file, fmt::format("{:.3f} {:.3f}\n", scenario.duration_s, scenario.duration_s));
   const LoopResult& loop = outcome.loop;
   if (!options.quiet) {
     progress.Finish(fmt::format("RTF {:.1f}x", loop.sim_s / std::max(loop.wall_s, 1e-9)));
@@ -186,22 +202,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<reports::ErrorRow> all_errors;
   std::vector<RunMetrics> metrics;
   for (const ModeRun& run : loop.modes) {
-    RunInputs inputs;
-    inputs.mode = run.mode;
-    inputs.truth = &loop.truth;
-    inputs.estimate = &run.estimate_orchard;
-    inputs.lanes = &loop.world.lanes;
-    inputs.gnss = run.gnss;
-    inputs.scheduled_outages = scheduled;
-    inputs.scan_ms = run.scan_ms;
-    inputs.wall_s = loop.wall_s;
-    inputs.sim_s = loop.sim_s;
-    MetricsOptions metric_options;
-    RunMetrics m = ComputeRunMetrics(inputs, metric_options);
-    FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
-    // Injected faults beside what the core counted, with error and recovery per fault.
-    AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, &m.report.faults,
-                       &outcome.failed_checks);
+    RunMetrics m = ScoreModeRun(loop, run, scheduled, &outcome.failed_checks);
     all_errors.insert(all_errors.end(), m.errors.begin(), m.errors.end());
     report.runs.emplace_back(run.mode, m.report);
     metrics.push_back(std::move(m));
@@ -209,10 +210,17 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   // The scenario's own thresholds.
   report.expect = nlohmann::ordered_json::object();
-  for (const auto& [mode, r] : report.runs) {
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    auto& [mode, r] = report.runs[i];
+    if (!loop.modes[i].built_in) {  // the user's estimator: no thresholds of ours
+      r.passed = r.failure.empty();
+      if (!r.passed) outcome.failed_checks.push_back(mode + ": " + r.failure);
+      continue;
+    }
     nlohmann::ordered_json checks =
         CheckExpect(mode, scenario.expect.For(mode), r, &outcome.failed_checks);
     if (!checks.empty()) report.expect[mode] = checks;
+    r.passed = !ModeFailed(mode, outcome.failed_checks);
   }
   report.passed = outcome.failed_checks.empty();
 
@@ -223,12 +231,15 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   reports::RunFolder folder;
   folder.report = report;
   folder.truth = loop.truth;
-  for (const ModeRun& run : loop.modes)
-    folder.estimates.emplace_back(run.mode, run.estimate_orchard);
+  for (const ModeRun& run : loop.modes) {
+    if (!run.estimate_orchard.empty())
+      folder.estimates.emplace_back(run.mode, run.estimate_orchard);
+  }
   folder.gnss = loop.fixes;
   folder.errors = std::move(all_errors);
   folder.scenario_yaml = ScenarioToYaml(scenario);
   reports::WriteRunFolder(options.out_dir, folder, options.images ? &loop.world : nullptr);
+  fs::remove(progress_file);
 
   if (!options.quiet) {
     std::fputs(FormatSummaryTable(report).c_str(), stdout);

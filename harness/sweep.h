@@ -28,7 +28,8 @@ struct SweepPlan {
   std::vector<std::string> base_sets;  // --set given to the sweep itself, applied first
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
-  std::vector<SweepRun> runs;  // axes product (first axis slowest) x seeds
+  std::vector<SweepRun> runs;         // axes product (first axis slowest) x seeds
+  std::vector<std::string> run_args;  // more `glio run` arguments of every run (--external ...)
 };
 
 // Parses "key=v1,v2,..." (throws harness::InputError naming the --vary spec).
@@ -68,9 +69,14 @@ struct SweepOutcome {
 };
 
 // Runs every incomplete run of the plan with up to `jobs` children at a time; `on_progress`
-// is called after each finished child with (done, total).
+// is called about every 0.2 s with the runs done so far, counting each running child by the
+// share of its simulated time done (its progress.txt), and the total.
 SweepOutcome RunSweep(const SweepPlan& plan,
                       const SweepOptions& options,
-                      const std::function<void(int done, int total)>& on_progress);
+                      const std::function<void(double done, int total)>& on_progress);
+
+// The share in [0, 1] of a running child's simulated time done, from its progress.txt; 0 when
+// there is none yet or it cannot be read.
+double RunFractionDone(const std::string& run_dir);
 
 }  // namespace harness

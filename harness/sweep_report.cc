@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "harness/metrics_stats.h"
 #include "harness/scenario_error.h"
 #include "harness/sweep_manifest.h"
 #include "reports/html.h"
@@ -16,7 +17,47 @@ namespace harness {
 
 namespace fs = std::filesystem;
 
-int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const std::string& title) {
+std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::SweepRow>& rows) {
+  std::vector<reports::SweepGridRow> grid;
+  std::vector<std::vector<const reports::SweepRow*>> members;
+  for (const reports::SweepRow& r : rows) {
+    std::size_t k = 0;
+    while (k < grid.size() && !(grid[k].values == r.values && grid[k].mode == r.mode)) ++k;
+    if (k == grid.size()) {
+      grid.emplace_back();
+      grid.back().values = r.values;
+      grid.back().mode = r.mode;
+      members.emplace_back();
+    }
+    members[k].push_back(&r);
+  }
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    reports::SweepGridRow& g = grid[k];
+    std::vector<double> ate, outage, recovery;
+    for (const reports::SweepRow* r : members[k]) {
+      ++g.seeds;
+      g.passed += r->passed ? 1 : 0;
+      ate.push_back(r->headline == "anchored" ? r->ate_anchored_trans_rmse_m : r->ate_trans_rmse_m);
+      outage.push_back(r->max_outage_error_m);
+      g.recovery_scored = r->recovery_scored;
+      if (r->recovery_scored && r->recovery_s) recovery.push_back(*r->recovery_s);
+    }
+    g.ate_median_m = Quantile(ate, 0.5);
+    g.ate_p10_m = Quantile(ate, 0.1);
+    g.ate_p90_m = Quantile(ate, 0.9);
+    g.outage_median_m = Quantile(outage, 0.5);
+    g.outage_p10_m = Quantile(outage, 0.1);
+    g.outage_p90_m = Quantile(outage, 0.9);
+    g.recovered = static_cast<int>(recovery.size());
+    if (!recovery.empty()) g.recovery_median_s = Quantile(recovery, 0.5);
+  }
+  return grid;
+}
+
+SweepSummary WriteSweepReport(const SweepPlan& plan,
+                              const std::string& out_dir,
+                              const std::string& title) {
+  SweepSummary summary;
   std::vector<reports::SweepRow> rows;
   reports::SweepPlot plot;
   plot.title = "sweep " + title;
@@ -32,14 +73,23 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
       row.values = run.sets;
       row.seed = run.seed;
       row.mode = mode;
+      row.headline = r.headline;
+      row.ate_anchored_trans_rmse_m = r.ate_anchored.trans_m.rmse;
+      row.ate_anchored_rot_rmse_deg = r.ate_anchored.rot_deg.rmse;
+      row.align = r.align;
       row.ate_trans_rmse_m = r.ate.trans_m.rmse;
       row.ate_rot_rmse_deg = r.ate.rot_deg.rmse;
+      row.alignment_ill_conditioned = r.alignment.ill_conditioned;
       row.row_switches = r.row_switches.count;
       for (const reports::OutageScore& o : r.gnss_outages) {
         row.max_outage_error_m = std::max(row.max_outage_error_m, o.max_error_m);
       }
-      if (!r.gnss_outages.empty()) row.recovery_s = r.gnss_outages.front().recovery_s;
-      row.passed = report.passed;
+      if (!r.gnss_outages.empty()) {
+        row.recovery_s = r.gnss_outages.front().recovery_s;
+        row.recovery_scored = r.gnss_outages.front().recovery_scored;
+      }
+      row.passed = r.passed;  // the mode's own verdict, not the run's
+      if (!r.passed) summary.failed_modes.push_back(row.run_dir + " " + mode);
       rows.push_back(row);
       // The plot's x: the first axis' value when it is a number.
       if (!run.sets.empty()) {
@@ -51,8 +101,9 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
           p.mode = mode;
           p.x = x;
           p.max_error_m = row.max_outage_error_m;
-          p.recovery_s = row.recovery_s;
-          p.ate_rmse_m = row.ate_trans_rmse_m;
+          if (row.recovery_scored) p.recovery_s = row.recovery_s;
+          p.recovery_scored = row.recovery_scored;
+          p.ate_rmse_m = r.Headline().trans_m.rmse;
           plot.points.push_back(p);
         }
       }
@@ -63,13 +114,15 @@ int WriteSweepReport(const SweepPlan& plan, const std::string& out_dir, const st
   reports::SweepPage page;
   page.title = plot.title;
   page.rows = rows;
+  page.grid = SweepGridRows(rows);
   if (!plot.points.empty()) {
     reports::WriteSweepPng(plot, (fs::path(out_dir) / "sweep.png").string());
     page.images.push_back("sweep.png");
   }
   reports::WriteFileAtomic((fs::path(out_dir) / "index.html").string(),
                            reports::RenderSweepHtml(page));
-  return static_cast<int>(rows.size());
+  summary.rows = static_cast<int>(rows.size());
+  return summary;
 }
 
 CollectOutcome CollectSweep(const std::string& out_dir) {
@@ -91,7 +144,7 @@ CollectOutcome CollectSweep(const std::string& out_dir) {
                        ", but the sweep plans seed " + std::to_string(run.seed) + " for this run");
     }
   }
-  outcome.rows = WriteSweepReport(stored.plan, out_dir, stored.title);
+  outcome.summary = WriteSweepReport(stored.plan, out_dir, stored.title);
   return outcome;
 }
 

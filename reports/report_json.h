@@ -39,11 +39,30 @@ struct RpeBlock {
   std::string unit = "m";  // "f" (frames) or "m" (metres)
 };
 
+// RPE translation errors over one path length (rpg_trajectory_evaluation's box plots): the
+// quartiles of |translation error| of the pose pairs `length_m` apart along the estimate's path
+// (evo's pair choice, harness/metrics_rpe.h).
+// JSON: {"length_m", "n", "min", "q1", "median", "q3", "max"}.
+struct RpeSegment {
+  double length_m = 0.0;
+  int n = 0;
+  double min = 0.0, q1 = 0.0, median = 0.0, q3 = 0.0, max = 0.0;
+};
+
 // KITTI odometry figures; empty optionals (JSON null) when no 100 m segment fits.
 struct KittiBlock {
   std::optional<double> t_err_pct;
   std::optional<double> r_err_deg_per_100m;
   int segments = 0;
+};
+
+// How well the matched positions determined the alignment's rotation (harness/metrics_align.h).
+// JSON: {"singular_values", "spread_ratio", "ill_conditioned", "warning"}.
+struct AlignmentBlock {
+  std::vector<double> singular_values;  // of the alignment's cross-covariance, m^2, descending
+  double spread_ratio = 1.0;            // sqrt(d1 / d0) (se3/sim3), 1 otherwise
+  bool ill_conditioned = false;
+  std::string warning;  // empty when well conditioned
 };
 
 // A period of >= 0.5 s in the rows during which the estimate is nearer another lane's centre
@@ -71,10 +90,12 @@ struct OutageScore {
   double duration_s = 0.0;
   double max_error_m = 0.0;            // max translation error during the outage
   double error_at_end_m = 0.0;         // at GNSS return
-  std::optional<double> recovery_s;    // null: never recovered (a failure)
-  std::string cause = "scheduled";     // "scheduled" | "canopy"
+  std::optional<double> recovery_s;    // null: never recovered (a failure when scored)
+  std::string cause = "scheduled";     // "scheduled" | "canopy" | "none" (a 0 s outage)
   double pre_rmse_m = 0.0;             // RMSE over the window before the outage
-  double recovery_threshold_m = 0.10;  // max(2 * pre_rmse_m, 0.10 m)
+  double recovery_threshold_m = 0.10;  // max(2 * pre_rmse_m, floor of return_status)
+  std::string return_status = "none";  // the receiver state of the first usable fix after it
+  bool recovery_scored = true;         // false: the mode uses no GNSS, or there was no outage
 };
 
 // GNSS epochs by receiver state, and the fusion core's health-check decisions.
@@ -109,8 +130,13 @@ struct MemoryBlock {
 
 // Everything measured for one fusion mode of a run.
 struct ModeReport {
-  AteBlock ate;
+  AteBlock ate;           // after the `align` alignment
+  AteBlock ate_anchored;  // no alignment: the estimate starts on the truth
+  std::string align = "se3";
+  AlignmentBlock alignment;
+  std::string headline = "aligned";  // "anchored" for modes that use GNSS, else "aligned"
   RpeBlock rpe;
+  std::vector<RpeSegment> rpe_segments;  // 10, 20, 50, 100 m where the path is long enough
   KittiBlock kitti;
   double drift_pct_per_100m = 0.0;
   RowSwitchBlock row_switches;
@@ -120,6 +146,11 @@ struct ModeReport {
   MemoryBlock memory;
   nlohmann::ordered_json faults = nlohmann::ordered_json::object();
   int matched_poses = 0;  // associated truth/estimate pairs the metrics used
+  bool passed = true;     // this mode met every check of the scenario for it
+  std::string failure;    // non-empty: the estimator failed (why); no figures were measured
+
+  // The headline ATE: ate_anchored or ate.
+  const AteBlock& Headline() const { return headline == "anchored" ? ate_anchored : ate; }
 };
 
 struct RunReport {
@@ -140,6 +171,7 @@ nlohmann::ordered_json ToJson(const Stats& s);
 nlohmann::ordered_json ToJson(const AteBlock& b);
 nlohmann::ordered_json ToJson(const RpeBlock& b);
 nlohmann::ordered_json ToJson(const KittiBlock& b);
+nlohmann::ordered_json ToJson(const AlignmentBlock& b);
 nlohmann::ordered_json ToJson(const ModeReport& m);
 nlohmann::ordered_json ToJson(const RunReport& r);
 
