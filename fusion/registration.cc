@@ -29,6 +29,25 @@ struct NormalEquations {
 // the number of threads (determinism with TBB).
 constexpr std::size_t kBlockPoints = 1024;
 
+// Runs body(block, begin, end) over the blocks of kBlockPoints source points, on TBB threads when
+// `parallel`. Each block writes its own slot; callers sum the slots in block order.
+template <class Body>
+void ForEachBlock(std::size_t num_points, bool parallel, const Body& body) {
+  const std::size_t num_blocks = (num_points + kBlockPoints - 1) / kBlockPoints;
+  auto run = [&](std::size_t b) {
+    const std::size_t begin = b * kBlockPoints;
+    body(b, begin, std::min(num_points, begin + kBlockPoints));
+  };
+  if (parallel && num_blocks > 1) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t b = range.begin(); b != range.end(); ++b) run(b);
+                      });
+  } else {
+    for (std::size_t b = 0; b < num_blocks; ++b) run(b);
+  }
+}
+
 // KISS-ICP's Geman-McClure weight of a squared residual, kernel scale k: k^2 / (k + r^2)^2.
 double GemanMcClureWeight(double residual_sq, double kernel) {
   const double denom = kernel + residual_sq;
@@ -106,19 +125,11 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
   for (int it = 0; it < config.max_iterations; ++it) {
     const Eigen::Matrix3f R = result.T_correction.linear().cast<float>();
     const Eigen::Vector3f t = result.T_correction.translation().cast<float>();
-    auto run = [&](std::size_t b) {
-      const std::size_t begin = b * kBlockPoints;
-      const std::size_t end = std::min(source_world.size(), begin + kBlockPoints);
-      AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel, &blocks[b]);
-    };
-    if (config.parallel && num_blocks > 1) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t b = range.begin(); b != range.end(); ++b) run(b);
-                        });
-    } else {
-      for (std::size_t b = 0; b < num_blocks; ++b) run(b);
-    }
+    ForEachBlock(source_world.size(), config.parallel,
+                 [&](std::size_t b, std::size_t begin, std::size_t end) {
+                   AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel,
+                                   &blocks[b]);
+                 });
     NormalEquations total;
     for (const NormalEquations& ne : blocks) {
       total.JtJ += ne.JtJ;
@@ -240,20 +251,11 @@ Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vect
   const Eigen::Vector3f t = T_correction.translation().cast<float>();
   const std::size_t num_blocks = (source_world.size() + kBlockPoints - 1) / kBlockPoints;
   std::vector<Information> blocks(num_blocks);
-  auto run = [&](std::size_t b) {
-    const std::size_t begin = b * kBlockPoints;
-    const std::size_t end = std::min(source_world.size(), begin + kBlockPoints);
-    AccumulateInformation(source_world, begin, end, map, R, t, static_cast<float>(tau_m),
-                          tau_m / 3.0, center, eps_m2, &blocks[b]);
-  };
-  if (parallel && num_blocks > 1) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t b = range.begin(); b != range.end(); ++b) run(b);
-                      });
-  } else {
-    for (std::size_t b = 0; b < num_blocks; ++b) run(b);
-  }
+  ForEachBlock(
+      source_world.size(), parallel, [&](std::size_t b, std::size_t begin, std::size_t end) {
+        AccumulateInformation(source_world, begin, end, map, R, t, static_cast<float>(tau_m),
+                              tau_m / 3.0, center, eps_m2, &blocks[b]);
+      });
   Information total;
   for (const Information& b : blocks) {
     total.H += b.H;
