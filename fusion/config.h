@@ -80,6 +80,14 @@ struct Config {
   // Largest adaptive scale of the drift noise (gnss_filter.h); 1 = off, the default: the test
   // cannot tell a drifting odometry from an unmodelled receiver bias (NLOS multipath).
   double gnss_drift_scale_max = 1.0;
+  // Prior 1-sigma of the odometry track's yaw against the body's heading (gnss_filter.h): a
+  // LiDAR-body yaw calibration error turns the registered track, not the heading; > 0 takes
+  // T_W_G from the body heading and lets the filter estimate that yaw. Off (0) by default: with
+  // 1 deg (targetless LiDAR-IMU calibration residuals are below 0.04 rad, Jiao et al. 2019) the
+  // field preset's anchored ATE falls from 0.714 m to 0.315 m (seed 1, its 0.5 deg mount yaw),
+  // but float fixes then turn the output of the standard orchard (0.021 m -> 0.059 m): the prior
+  // split between the T_W_G yaw and this one cannot be told apart from the fixes alone.
+  double gnss_odometry_yaw_sigma_deg = 0.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
   // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m
@@ -164,6 +172,7 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_adaptive_window", &c.gnss_adaptive_window, 1, 100000);
   v.Value("gnss_realign_s", &c.gnss_realign_s, 1.0, 1e5);
   v.Value("gnss_drift_scale_max", &c.gnss_drift_scale_max, 1.0, 1e6);
+  v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss_odometry_yaw_sigma_deg, 0.0, 30.0);
   v.Value("registration_drift_floor_m", &c.registration_drift_floor_m, 0.0, 10.0);
   v.Value("imu_calibration_s", &c.imu_calibration_s, 0.5, 30.0);
   v.Value("imu_max_gap_s", &c.imu_max_gap_s, 0.001, 10.0);

@@ -59,6 +59,7 @@ void GnssFilter::Initialize(double t_s) {
   P_.block<3, 3>(kTg, kTg) = alignment_prior_;
   P_(kPsiG, kPsiG) = config_.alignment_sigma_rad * config_.alignment_sigma_rad;
   P_(kL, kL) = config_.latency_sigma_s * config_.latency_sigma_s;
+  P_(kPsiC, kPsiC) = config_.odometry_yaw_sigma_rad * config_.odometry_yaw_sigma_rad;
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
   have_previous_ = false;

@@ -64,7 +64,9 @@ struct GnssFilterConfig {
   double latency_sigma_s = 0.1;      // prior 1-sigma of the fix latency
   double alignment_sigma_m = 1.0;    // prior 1-sigma of the T_W_G translation correction
   double alignment_sigma_rad = 0.1;  // prior 1-sigma of its yaw correction
-  double gate_chi2 = 16.27;          // chi^2(3 DoF) at 99.9 %
+  // Prior 1-sigma of the odometry track's yaw against the body heading (an extrinsic yaw error).
+  double odometry_yaw_sigma_rad = 0.0;
+  double gate_chi2 = 16.27;  // chi^2(3 DoF) at 99.9 %
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;

@@ -794,9 +794,13 @@ void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_p
     if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
     const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
     Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
-    if (!UsesLidar()) {
-      // Mode gnss has no odometry track: the antenna track is dead-reckoned along the body's
-      // heading (x forward) with the fixes' step lengths, valid for a vehicle driving forwards.
+    if (!UsesLidar() || (FiltersGnss() && config_.gnss_odometry_yaw_sigma_deg > 0.0)) {
+      // The antenna track dead-reckoned along the body's heading (x forward) with the fixes' step
+      // lengths, valid for a vehicle driving forwards. Mode gnss has no other track. For the
+      // filter (with gnss_odometry_yaw_sigma_deg > 0) it gives T_W_G in the body's frame rather
+      // than the odometry track's: a LiDAR-body yaw calibration error turns the registered track
+      // but not the heading (field preset: 0.5 deg turned the track 0.57 deg, 1 m of lateral
+      // error over 100 m), and the filter's odometry yaw takes the difference.
       // A step is taken once the fix moved kDrStepM: the white noise of the fixes lengthens a
       // step by about sigma^2 / (2 step), under 1 % for float fixes over a metre.
       constexpr double kDrStepM = 1.0;
@@ -844,6 +848,7 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     fc.alignment_sigma_m = alignment_.sigma_m();
     fc.alignment_sigma_rad =
         std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
+    fc.odometry_yaw_sigma_rad = config_.gnss_odometry_yaw_sigma_deg * Extrinsics::kPi / 180.0;
     filter_ = GnssFilter(fc);
     filter_.Initialize(t_end);
     filter_T_world_enu0_ = alignment_.T_world_enu();

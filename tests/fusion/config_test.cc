@@ -38,7 +38,7 @@ TEST(Config, DefaultsValidate) {
   RangeChecker v;
   VisitFields(c, v);
   EXPECT_TRUE(v.bad.empty()) << v.bad.front();
-  EXPECT_EQ(v.count, 56);
+  EXPECT_EQ(v.count, 57);
 }
 
 TEST(Config, RangesMustBeOrdered) {

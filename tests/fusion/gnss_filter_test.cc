@@ -226,6 +226,26 @@ TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
   EXPECT_LT((d.Output(yawed(p)) - p).norm(), 0.03);
 }
 
+// A LiDAR-body yaw calibration error turns the odometry's whole track by 0.5 deg from the start.
+// With T_W_G from the body heading (its yaw known to 0.05 deg) and a 1 deg prior on the odometry
+// yaw, exact fixes give the track's yaw to the odometry, not to T_W_G.
+TEST(GnssFilter, OdometryYawFromTheStartIsTakenAgainstAPreciseAlignment) {
+  GnssFilterConfig c;
+  c.alignment_sigma_rad = 0.05 * kDeg;
+  c.alignment_sigma_m = 0.02;
+  c.odometry_yaw_sigma_rad = 1.0 * kDeg;
+  Drive d(c);
+  const double err = 0.5 * kDeg;
+  auto turned = [err](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * p;
+  };
+  d.Run(80.0, turned, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.001 * kDeg));
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.05 * kDeg);
+  const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
+  EXPECT_GT((turned(p) - p).norm(), 0.6);
+  EXPECT_LT((d.Output(turned(p)) - p).norm(), 0.05);
+}
+
 TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
   GnssFilterConfig c;
   Drive d(c);
