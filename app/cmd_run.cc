@@ -132,7 +132,8 @@ void RegisterRun(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Run folder to write (default: runs/<scenario name>)")
       ->type_name("DIR");
   cmd->add_option("--mode", args->mode,
-                  "Fusion mode(s): glio, lio, lo, gnss (GNSS only, IMU-propagated), or all (the four on the same sensor data); "
+                  "Fusion mode(s): glio, lio, lo, gnss (GNSS only, IMU-propagated), or all (the "
+                  "four on the same sensor data); "
                   "default: the scenario's run.modes")
       ->check(CLI::IsMember({"glio", "lio", "lo", "gnss", "all"}));
   cmd->add_flag("--print-config", args->print_config,

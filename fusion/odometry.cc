@@ -522,13 +522,8 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
     BuildConstantVelocityTrajectory(t_end, &trajectory_);
   }
   NavState prior_end = trajectory_.At(t_end);
-  const AcceptedFix* fix = nullptr;
-  if (UsesGnss() && !FiltersGnss() && alignment_.has_yaw()) {
-    for (const AcceptedFix& f : fixes_) {
-      if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))
-        fix = &f;
-    }
-  }
+  const AcceptedFix* fix =
+      UsesGnss() && !FiltersGnss() && alignment_.has_yaw() ? LatestFix(t_prev, t_end) : nullptr;
   std::optional<Eigen::Vector3d> gnss_end;  // GNSS body position in W carried to the scan end
   double gnss_w = 0.0;
   if (fix != nullptr) {
@@ -789,9 +784,18 @@ void Odometry::PublishScan(
   records_.push_back(*rec);
 }
 
+const Odometry::AcceptedFix* Odometry::LatestFix(double t_prev, double t_end) const {
+  const AcceptedFix* fix = nullptr;
+  for (const AcceptedFix& f : fixes_) {
+    if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))
+      fix = &f;
+  }
+  return fix;
+}
+
 void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end) {
   for (const AcceptedFix& f : fixes_) {
-    if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
+    if (!InSweep(f, t_prev, t_end)) continue;
     const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
     Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
     if (!UsesLidar() || (FiltersGnss() && config_.gnss_odometry_yaw_sigma_deg > 0.0)) {
@@ -856,7 +860,7 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   }
   const Eigen::Vector3d lever = extrinsics_.T_body_antenna.translation();
   for (const AcceptedFix& f : fixes_) {
-    if (f.t_s <= t_prev - 1e-9 || f.t_s > t_end + 1e-9) continue;
+    if (!InSweep(f, t_prev, t_end)) continue;
     const NavState at = trajectory_.At(f.t_s);
     const Eigen::Isometry3d T_wb = correction * at.T_world_body();
     const GnssDecision d = filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna,
@@ -892,12 +896,8 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
 }
 
 std::optional<Eigen::Vector3d> Odometry::GnssOnlyPosition(double t_prev, double t_end) const {
-  const AcceptedFix* fix = nullptr;
   if (!alignment_.has_yaw()) return std::nullopt;
-  for (const AcceptedFix& f : fixes_) {
-    if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))
-      fix = &f;
-  }
+  const AcceptedFix* fix = LatestFix(t_prev, t_end);
   if (fix == nullptr) return std::nullopt;
   const NavState at_fix = trajectory_.At(fix->t_s);
   const Eigen::Vector3d g = GnssBodyInWorld(*fix, at_fix.q_world_body);

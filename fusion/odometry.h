@@ -224,6 +224,13 @@ class Odometry {
                    std::chrono::steady_clock::time_point t0,
                    std::chrono::steady_clock::time_point t4,
                    ScanRecord* rec);
+  // The latest accepted fix of the sweep (t_prev - 50 ms, t_end]: the one the prior and the
+  // observer take (nullptr: none).
+  const AcceptedFix* LatestFix(double t_prev, double t_end) const;
+  // A fix inside the sweep (t_prev, t_end], the ones the tracks and the filter take.
+  static bool InSweep(const AcceptedFix& f, double t_prev, double t_end) {
+    return f.t_s > t_prev - 1e-9 && f.t_s <= t_end + 1e-9;
+  }
   // Mode gnss: the observer input from the sweep's last fix (nullopt: none).
   std::optional<Eigen::Vector3d> GnssOnlyPosition(double t_prev, double t_end) const;
   // Adds this sweep's fixes to the T_W_G alignment (tracks of the odometry or, in mode gnss,

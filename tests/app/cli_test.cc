@@ -171,8 +171,8 @@ TEST(GlioCli, SweepWithABadVaryIsBadInput) {
 }
 
 TEST(GlioCli, SweepWithAnUnknownKeyIsBadInputBeforeAnyRun) {
-  const app_test::ProcessResult result =
-      RunGlio("sweep scenarios/quick.yaml --vary world.row_spacng_m=3,4 --out /tmp/glio_bad_sweep2");
+  const app_test::ProcessResult result = RunGlio(
+      "sweep scenarios/quick.yaml --vary world.row_spacng_m=3,4 --out /tmp/glio_bad_sweep2");
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("row_spacing_m"), std::string::npos) << result.output;
 }
