@@ -16,6 +16,8 @@
 
 #include <Eigen/Geometry>
 
+#include "common/units.h"
+
 namespace fusion {
 
 // Rotation from roll/pitch/yaw in radians, R = Rz(yaw) * Ry(pitch) * Rx(roll).
@@ -37,13 +39,14 @@ inline Eigen::Isometry3d MakePose(const Eigen::Vector3d& t_m,
 }
 
 struct Extrinsics {
-  static constexpr double kPi = 3.14159265358979323846;
   // Table 1, LiDAR row.
   Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
   // Table 1, IMU row (z sign: see header comment).
-  Eigen::Isometry3d T_body_imu = MakePose({0.280, 0.0, -0.623}, kPi, 0.0, kPi);
+  Eigen::Isometry3d T_body_imu =
+      MakePose({0.280, 0.0, -0.623}, glio::units::kPi, 0.0, glio::units::kPi);
   // Table 1, INS row: the GNSS antenna phase centre as the INS reports it.
-  Eigen::Isometry3d T_body_antenna = MakePose({0.154, 0.020, -0.623}, kPi, 0.0, kPi);
+  Eigen::Isometry3d T_body_antenna =
+      MakePose({0.154, 0.020, -0.623}, glio::units::kPi, 0.0, glio::units::kPi);
 };
 
 }  // namespace fusion

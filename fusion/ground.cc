@@ -6,11 +6,14 @@
 #include <cmath>
 #include <limits>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace fusion {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // A plane fit needs points spread over an area: at least 20, a second principal spread (RMS) of
 // 0.5 m, so a ring with a few stray points beside it does not pass, and a thickness below a
 // quarter of that spread.

@@ -10,14 +10,15 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/units.h"
 #include "reports/tum_io.h"
+
+using glio::units::kDegToRad;
 
 namespace harness {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 // WGS-84 semi-major axis (NIMA TR8350.2): metres to degrees of latitude/longitude near the
 // fix; the offsets are metres, so the spherical approximation is ample.
 constexpr double kEarthRadius_m = 6378137.0;

@@ -3,11 +3,13 @@
 
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kRadToDeg;
+
 namespace harness {
 
-namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
-}  // namespace
+namespace {}  // namespace
 
 double RotationAngleRad(const Eigen::Matrix3d& R) {
   // sin(angle) = |vee(R - R^T)| / 2 and cos(angle) = (trace - 1) / 2.

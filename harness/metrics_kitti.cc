@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace harness {
 
 namespace {
@@ -57,7 +61,7 @@ reports::KittiBlock ComputeKitti(const Trajectory& gt, const Trajectory& est_ali
   }
   const double count = static_cast<double>(segments.size());
   b.t_err_pct = 100.0 * t_sum / count;
-  b.r_err_deg_per_100m = r_sum / count * 180.0 / M_PI * 100.0;
+  b.r_err_deg_per_100m = r_sum / count * 180.0 / kPi * 100.0;
   return b;
 }
 

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "harness/metrics_ate.h"
+
+using glio::units::kPi;
 
 namespace harness {
 
@@ -56,7 +59,7 @@ RpeErrors ComputeRpeErrors(const Trajectory& gt,
     const Eigen::Isometry3d est_rel = est_aligned.Pose(a).inverse() * est_aligned.Pose(b);
     const Eigen::Isometry3d err = gt_rel.inverse() * est_rel;
     e.trans_m.push_back(err.translation().norm());
-    e.rot_deg.push_back(RotationAngleRad(err.linear()) * 180.0 / M_PI);
+    e.rot_deg.push_back(RotationAngleRad(err.linear()) * 180.0 / kPi);
   }
   return e;
 }

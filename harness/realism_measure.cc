@@ -5,6 +5,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "common/units.h"
 #include "harness/loop.h"
 #include "harness/realism.h"
 #include "harness/realism_stats.h"
@@ -15,10 +16,10 @@
 #include "worlds/generate.h"
 #include "worlds/terrain_roughness.h"
 
+using glio::units::kPi;
+
 namespace harness {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // What the simulation run collects.
 struct RunSamples {

@@ -4,17 +4,19 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/units.h"
 #include "harness/realism_stats.h"
 #include "sim/embree_scene.h"
 #include "sim/imu_model.h"
 #include "sim/lidar.h"
 #include "sim/simulator.h"
 
+using glio::units::kRadToDeg;
+
 namespace harness {
 namespace {
 
 constexpr double kG_mps2 = 9.80665;
-constexpr double kRadToDeg = 57.29577951308232;
 constexpr double kWallDistanceM = 8.0;
 
 void ImuStats(const Scenario& scenario, const RealismOptions& options, RealismReport* report) {

@@ -11,10 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/units.h"
 #include "harness/loop.h"
 #include "harness/metrics.h"
 #include "harness/run.h"
 #include "reports/run_folder.h"
+
+using glio::units::kDegToRad;
 
 namespace harness {
 namespace {
@@ -35,8 +38,6 @@ fusion::Extrinsics Make(const Eigen::Isometry3d& T_body_lidar,
   return e;
 }
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 }  // namespace
 
 std::vector<DatasetPreset> DatasetPresets() {
@@ -48,7 +49,8 @@ std::vector<DatasetPreset> DatasetPresets() {
       // GPS antenna offset is not published with the sample code (body origin). Topics: the
       // names of the usual NCLT-to-bag conversions.
       {"nclt", "/velodyne_points", "/imu/data", "/navsat/fix",
-       Make(fusion::MakePose({0.002, -0.004, -0.957}, 0.807 * kDeg, 0.166 * kDeg, -90.703 * kDeg),
+       Make(fusion::MakePose({0.002, -0.004, -0.957}, 0.807 * kDegToRad, 0.166 * kDegToRad,
+                             -90.703 * kDegToRad),
             I, I),
        10.0, "NCLT project_vel_to_cam.py (x_body_vel); topics of NCLT bag conversions"},
       // UrbanNav HK (Hsu et al., NAVIGATION 2023), 2020-03-14-16-45-35.bag: body = Xsens IMU;

@@ -7,9 +7,12 @@
 #include <cmath>
 #include <limits>
 
+#include "common/units.h"
 #include "reports/plots.h"
 #include "reports/plots_axes.h"
 #include "reports/world_map.h"
+
+using glio::units::kPi;
 
 namespace reports {
 
@@ -31,7 +34,7 @@ Eigen::Vector3d RpyDeg(const Eigen::Quaterniond& q) {
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return Eigen::Vector3d(roll, pitch, yaw) * 180.0 / M_PI;
+  return Eigen::Vector3d(roll, pitch, yaw) * 180.0 / kPi;
 }
 
 // [min, max] of values, padded; [0, 1] when empty or flat.
@@ -273,7 +276,7 @@ Canvas RenderTrack(const RunFigures& f) {
     for (std::size_t i = 1; i < f.truth.size(); ++i) {
       const double dt = f.truth.t_s[i] - f.truth.t_s[i - 1];
       const double dyaw =
-          std::remainder(YawOf(f.truth.rotation[i]) - YawOf(f.truth.rotation[i - 1]), 2.0 * M_PI);
+          std::remainder(YawOf(f.truth.rotation[i]) - YawOf(f.truth.rotation[i - 1]), 2.0 * kPi);
       if (dt > 0.0 && std::abs(dyaw / dt) > kTurnRate_radps) {
         canvas.FillRect(ax.X(f.truth.t_s[i - 1]), ax.top_px, ax.X(f.truth.t_s[i]) + 1.0,
                         ax.top_px + 12.0, kTurnColor.Mix(palette::kBlue, 0.4));

@@ -8,6 +8,10 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace reports {
 
 namespace {
@@ -27,7 +31,7 @@ void DrawTerrain(Canvas& canvas, const MapView& view, const worlds::World& world
   const worlds::TerrainConfig& tc = world.config.terrain;
   const double z_lo = h.MinHeight(), z_hi = h.MaxHeight();
   const double range = std::max(z_hi - z_lo, 1e-6);
-  const double bump_slope = std::max(tc.amplitude_m * 2.0 * M_PI / tc.wavelength_m, 1e-6);
+  const double bump_slope = std::max(tc.amplitude_m * 2.0 * kPi / tc.wavelength_m, 1e-6);
   const double exaggeration = 0.35 / bump_slope;
   const double contour = range / 8.0;
   const Color low{196, 220, 168, 255}, high{226, 214, 168, 255};

@@ -12,13 +12,15 @@
 #include <cmath>
 #include <string>
 
+#include "common/units.h"
 #include "sim/gnss_errors.h"
+
+using glio::units::kDegToRad;
+using glio::units::kPi;
 
 namespace sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kEarthMu_m3ps2 = 3.986004418e14;  // WGS 84
 constexpr double kEarthRate_radps = 7.2921151467e-5;
 constexpr double kGpsRadius_m = 26559.7e3;
@@ -127,9 +129,10 @@ GnssConstellation::GnssConstellation(const worlds::GeodeticOrigin& origin, Rng* 
   int prn = 1;
   for (int plane = 0; plane < 6; ++plane) {
     for (int k = 0; k < 4; ++k) {
-      const double phase = (90.0 * k + 15.0 * plane) * kDeg + rng->Uniform(-10.0, 10.0) * kDeg;
-      satellites_.push_back(MakeSatellite(GnssSystem::kGps, prn++, kGpsRadius_m, 55.0 * kDeg,
-                                          gps_raan0 + plane * 60.0 * kDeg, phase, gps_n));
+      const double phase =
+          (90.0 * k + 15.0 * plane) * kDegToRad + rng->Uniform(-10.0, 10.0) * kDegToRad;
+      satellites_.push_back(MakeSatellite(GnssSystem::kGps, prn++, kGpsRadius_m, 55.0 * kDegToRad,
+                                          gps_raan0 + plane * 60.0 * kDegToRad, phase, gps_n));
     }
   }
   // BeiDou MEO: Walker 24/3/1.
@@ -138,21 +141,23 @@ GnssConstellation::GnssConstellation(const worlds::GeodeticOrigin& origin, Rng* 
   prn = 1;
   for (int plane = 0; plane < 3; ++plane) {
     for (int k = 0; k < 8; ++k) {
-      const double phase = (45.0 * k + 15.0 * plane) * kDeg + rng->Uniform(-5.0, 5.0) * kDeg;
-      satellites_.push_back(MakeSatellite(GnssSystem::kBeidou, prn++, kBdsMeoRadius_m, 55.0 * kDeg,
-                                          bds_raan0 + plane * 120.0 * kDeg, phase, bds_n));
+      const double phase =
+          (45.0 * k + 15.0 * plane) * kDegToRad + rng->Uniform(-5.0, 5.0) * kDegToRad;
+      satellites_.push_back(MakeSatellite(GnssSystem::kBeidou, prn++, kBdsMeoRadius_m,
+                                          55.0 * kDegToRad, bds_raan0 + plane * 120.0 * kDegToRad,
+                                          phase, bds_n));
     }
   }
   // Geosynchronous satellites turn with the Earth: in the Earth-fixed frame a GEO stays at
   // longitude u - theta = u0, and an IGSO's ascending node stays at raan + u0.
   for (int k = 0; k < 3; ++k) {
-    const double u0 = 120.0 * k * kDeg;
-    satellites_.push_back(MakeSatellite(GnssSystem::kBeidou, prn++, kGeoRadius_m, 55.0 * kDeg,
-                                        118.0 * kDeg - u0, u0, kEarthRate_radps));
+    const double u0 = 120.0 * k * kDegToRad;
+    satellites_.push_back(MakeSatellite(GnssSystem::kBeidou, prn++, kGeoRadius_m, 55.0 * kDegToRad,
+                                        118.0 * kDegToRad - u0, u0, kEarthRate_radps));
   }
   for (double lon_deg : {58.75, 80.0, 110.5, 140.0, 160.0}) {
     satellites_.push_back(MakeSatellite(GnssSystem::kBeidou, prn++, kGeoRadius_m, 0.0, 0.0,
-                                        lon_deg * kDeg, kEarthRate_radps));
+                                        lon_deg * kDegToRad, kEarthRate_radps));
   }
 }
 
@@ -254,7 +259,7 @@ GnssEpoch SimulateGnssEpoch(const GnssModel& model,
           : 1000;
   std::vector<Eigen::Vector3d> clear_los, tracked_los;
   const std::vector<GnssSkyPosition> sky =
-      model.constellation().SkyAt(t_s, cfg.elevation_mask_deg * kDeg);
+      model.constellation().SkyAt(t_s, cfg.elevation_mask_deg * kDegToRad);
   for (const GnssSkyPosition& sat : sky) {
     if (scene.volumetric()) {
       const double foliage_m =

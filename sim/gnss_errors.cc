@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool Contains(const std::vector<Eigen::Vector3d>& set, const Eigen::Vector3d& v) {
   return std::any_of(set.begin(), set.end(), [&](const Eigen::Vector3d& u) { return u == v; });

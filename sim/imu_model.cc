@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kDegToRad;
+
 namespace sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr double kG_mps2 = 9.80665;
 
 struct Preset {

@@ -26,13 +26,14 @@
 #include <memory>
 #include <stdexcept>
 
+#include "common/units.h"
 #include "sim/lidar_returns.h"
+
+using glio::units::kDegToRad;
+using glio::units::kPi;
 
 namespace sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Diffuse reflectivity at 905 nm, used for the intensity channel (leaves are bright in the NIR).
 constexpr float kReflectivityGround = 0.25f;
@@ -56,7 +57,7 @@ LidarPreset MakeVlp16() {
   p.block_period_s = 55.296e-6;
   for (int ring = 0; ring < 16; ++ring) {
     LidarBeam b;
-    b.elevation_rad = (-15.0 + 2.0 * ring) * kDeg;
+    b.elevation_rad = (-15.0 + 2.0 * ring) * kDegToRad;
     b.firing_offset_s = 2.304e-6 * VelodyneLaserId(ring, 16);
     p.beams.push_back(b);
   }
@@ -69,7 +70,7 @@ LidarPreset MakeHdl32() {
   p.block_period_s = 46.08e-6;
   for (int ring = 0; ring < 32; ++ring) {
     LidarBeam b;
-    b.elevation_rad = (-30.67 + (4.0 / 3.0) * ring) * kDeg;
+    b.elevation_rad = (-30.67 + (4.0 / 3.0) * ring) * kDegToRad;
     b.firing_offset_s = 1.152e-6 * VelodyneLaserId(ring, 32);
     p.beams.push_back(b);
   }
@@ -84,8 +85,8 @@ LidarPreset MakeOs1_64() {
   const double az_deg[4] = {-3.164, -1.055, 1.055, 3.164};
   for (int ring = 0; ring < 64; ++ring) {
     LidarBeam b;
-    b.elevation_rad = (-half_fov_deg + 2.0 * half_fov_deg * ring / 63.0) * kDeg;
-    b.azimuth_offset_rad = az_deg[ring % 4] * kDeg;
+    b.elevation_rad = (-half_fov_deg + 2.0 * half_fov_deg * ring / 63.0) * kDegToRad;
+    b.azimuth_offset_rad = az_deg[ring % 4] * kDegToRad;
     p.beams.push_back(b);
   }
   return p;
@@ -120,8 +121,8 @@ LidarPreset MakeRubyPlus128() {
   const double group_period_s = 1.73e-6;  // 32 groups within the 55.56 us block
   for (int ring = 0; ring < 128; ++ring) {
     LidarBeam b;
-    b.elevation_rad = el_deg[static_cast<std::size_t>(ring)] * kDeg;
-    b.azimuth_offset_rad = die_az_deg[ring / 32] * kDeg;
+    b.elevation_rad = el_deg[static_cast<std::size_t>(ring)] * kDegToRad;
+    b.azimuth_offset_rad = die_az_deg[ring / 32] * kDegToRad;
     b.firing_offset_s = group_period_s * (ring % 32);
     p.beams.push_back(b);
   }
@@ -243,8 +244,8 @@ LidarBeamErrors DrawLidarBeamErrors(const LidarCalibrationError& config, int num
   for (int b = 0; b < num_beams; ++b) {
     // Three draws per beam in a fixed order, whatever the sigmas are.
     const double de = rng->Normal(), da = rng->Normal(), dr = rng->Normal();
-    e.elevation_rad.push_back(config.elevation_sigma_deg * kDeg * de);
-    e.azimuth_rad.push_back(config.azimuth_sigma_deg * kDeg * da);
+    e.elevation_rad.push_back(config.elevation_sigma_deg * kDegToRad * de);
+    e.azimuth_rad.push_back(config.azimuth_sigma_deg * kDegToRad * da);
     e.range_bias_m.push_back(config.range_bias_sigma_m * dr);
   }
   return e;

@@ -15,10 +15,12 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct OsMesaDeleter {
   void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }

@@ -14,6 +14,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/units.h"
+
+using glio::units::kDegToRad;
+
 namespace sim {
 namespace {
 
@@ -27,8 +31,6 @@ enum Event {
   kGnssPublishEvent = 4,
   kNumEvents = 5
 };
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Clock offset plus jitter: Gaussian of sigma jitter_s truncated at 3 sigma (redrawn beyond),
 // drawn only when jitter_s > 0 so that a jitter-free clock draws nothing.
@@ -116,8 +118,9 @@ TreeTiltFn TreeTilt(const SimModel& model, SimState* s, double t_s) {
 
 Eigen::Isometry3d TrueBodyLidar(const SimSetup& setup) {
   const LidarExtrinsicError& e = setup.lidar.extrinsic_error;
-  const Eigen::Isometry3d T_error = fusion::MakePose({e.x_m, e.y_m, e.z_m}, e.roll_deg * kDeg,
-                                                     e.pitch_deg * kDeg, e.yaw_deg * kDeg);
+  const Eigen::Isometry3d T_error =
+      fusion::MakePose({e.x_m, e.y_m, e.z_m}, e.roll_deg * kDegToRad, e.pitch_deg * kDegToRad,
+                       e.yaw_deg * kDegToRad);
   return setup.extrinsics.T_body_lidar * T_error;
 }
 

@@ -7,12 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/units.h"
 #include "sim/rng.h"
+
+using glio::units::kPi;
 
 namespace sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kAirDensity_kgpm3 = 1.225;  // ISO 2533 standard atmosphere at sea level
 // The leader tapers from the trunk diameter towards the top; the cantilever stiffness uses the
 // diameter half way up to the crown centre, with the leader assumed to taper linearly to 30 % of

@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/foliage.h"
+
+using glio::units::kDegToRad;
+using glio::units::kPi;
 
 namespace worlds {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr int kMaxBranches = 20;            // the key's upper bound: fixed draws per tree
 constexpr double kLeaderHeightFrac = 0.85;  // leader top, fraction of the crown height
 constexpr double kLeaderRadiusFrac = 0.6;   // leader radius, fraction of the trunk radius
@@ -29,7 +32,7 @@ void AppendCylinder(const Eigen::Vector3d& from,
   const Eigen::Vector3d e2 = axis.cross(e1);
   const int first = static_cast<int>(mesh->vertices.size());
   for (int i = 0; i < kBranchSides; ++i) {
-    const double a = 2.0 * M_PI * i / kBranchSides;
+    const double a = 2.0 * kPi * i / kBranchSides;
     const Eigen::Vector3d radial = radius_m * (std::cos(a) * e1 + std::sin(a) * e2);
     mesh->vertices.push_back((from + radial).cast<float>());
     mesh->vertices.push_back((to + radial).cast<float>());
@@ -58,7 +61,7 @@ void AppendTreeWood(
   const int span = config.scaffold_branches_max - config.scaffold_branches_min + 1;
   const int n =
       config.scaffold_branches_min + std::min(span - 1, static_cast<int>(rng.Uniform() * span));
-  const double phase = rng.Uniform(0.0, 2.0 * M_PI);
+  const double phase = rng.Uniform(0.0, 2.0 * kPi);
   const double z_lo = crown.bottom_m.z() + 0.02 * crown.height_m;
   const double z_hi = crown.bottom_m.z() + 0.8 * crown.height_m;
   for (int k = 0; k < kMaxBranches; ++k) {
@@ -68,7 +71,7 @@ void AppendTreeWood(
         rng.Uniform(config.branch_angle_min_deg, config.branch_angle_max_deg) * kDegToRad;
     if (k >= n) continue;
     const double z = std::clamp(tree.base_m.z() + height, z_lo, z_hi);
-    const double azimuth = phase + 2.0 * M_PI * k / n + jitter;
+    const double azimuth = phase + 2.0 * kPi * k / n + jitter;
     const Eigen::Vector3d dir(std::sin(angle) * std::cos(azimuth),
                               std::sin(angle) * std::sin(azimuth), std::cos(angle));
     const Eigen::Vector3d from(axis_foot.x(), axis_foot.y(), z);

@@ -6,6 +6,10 @@
 #include <limits>
 #include <sstream>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace worlds {
 
 namespace {
@@ -141,7 +145,7 @@ Crown MakeCrown(const Tree& tree, const WorldConfig& config, double lad_m2pm3) {
 
 double CrownVolume(const Crown& c) {
   // Two half-ellipsoids: (2/3) pi r^2 (h_low + h_up); cone: (1/3) pi r^2 h.
-  const double base = M_PI * c.radius_m * c.radius_m * c.height_m;
+  const double base = kPi * c.radius_m * c.radius_m * c.height_m;
   return c.shape == CrownShape::kCone ? base / 3.0 : 2.0 * base / 3.0;
 }
 
@@ -192,12 +196,12 @@ void AppendCrownEnvelope(const Crown& c, Mesh* mesh) {
   const double z0 = c.bottom_m.z();
   for (int i = 0; i <= kRings; ++i) {
     // Cosine spacing puts more rings near the poles, where the ellipsoid profile turns.
-    const double z = z0 + c.height_m * 0.5 * (1.0 - std::cos(M_PI * i / kRings));
+    const double z = z0 + c.height_m * 0.5 * (1.0 - std::cos(kPi * i / kRings));
     const double r = (i == 0 || i == kRings) && c.shape == CrownShape::kEllipsoid
                          ? 0.0
                          : (i == 0 ? c.radius_m : CrownRadiusAt(c, z));
     for (int j = 0; j < kSegments; ++j) {
-      const double phi = 2.0 * M_PI * j / kSegments;
+      const double phi = 2.0 * kPi * j / kSegments;
       mesh->vertices.emplace_back(
           Eigen::Vector3d(c.bottom_m.x() + r * std::cos(phi), c.bottom_m.y() + r * std::sin(phi), z)
               .cast<float>());

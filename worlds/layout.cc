@@ -4,19 +4,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace worlds {
 
 double RowBowM(const WorldConfig& config, double x_m) {
   const double length = config.row_length_m;
   if (x_m <= 0.0 || x_m >= length) return 0.0;
-  const double sine = std::sin(M_PI * x_m / length);
+  const double sine = std::sin(kPi * x_m / length);
   return config.row_curvature_m * sine * sine;
 }
 
 double RowBowSlope(const WorldConfig& config, double x_m) {
   const double length = config.row_length_m;
   if (x_m < 0.0 || x_m > length) return 0.0;
-  return config.row_curvature_m * M_PI / length * std::sin(2.0 * M_PI * x_m / length);
+  return config.row_curvature_m * kPi / length * std::sin(2.0 * kPi * x_m / length);
 }
 
 double RowY(const WorldConfig& config, int row, double x_m) {

@@ -5,6 +5,10 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace worlds {
 
 namespace {
@@ -20,7 +24,7 @@ int AddVertex(const Eigen::Vector3d& p, Mesh* mesh) {
 // Arc length of a quarter ellipse with semi-axes a, b (Ramanujan).
 double QuarterEllipseLength(double a, double b) {
   const double h = (a - b) * (a - b) / ((a + b) * (a + b));
-  return 0.25 * M_PI * (a + b) * (1.0 + 3.0 * h / (10.0 + std::sqrt(4.0 - 3.0 * h)));
+  return 0.25 * kPi * (a + b) * (1.0 + 3.0 * h / (10.0 + std::sqrt(4.0 - 3.0 * h)));
 }
 
 }  // namespace
@@ -37,7 +41,7 @@ void AppendTrunk(const Tree& tree, Mesh* mesh) {
 
   const int first = static_cast<int>(mesh->vertices.size());
   for (int i = 0; i < kTrunkSides; ++i) {
-    const double a = 2.0 * M_PI * i / kTrunkSides;
+    const double a = 2.0 * kPi * i / kTrunkSides;
     const Eigen::Vector3d radial = tree.trunk_radius_m * (std::cos(a) * e1 + std::sin(a) * e2);
     AddVertex(foot + radial, mesh);
     AddVertex(top + radial, mesh);
@@ -68,19 +72,19 @@ void AppendCanopy(const Tree& tree, double porosity, Rng& rng, Mesh* mesh) {
   // Cell counts from the target cell size.
   const double profile = QuarterEllipseLength(radius, h_low) + QuarterEllipseLength(radius, h_up);
   const int n_az =
-      std::clamp(static_cast<int>(std::lround(2.0 * M_PI * radius / kCanopyCellAzimuthM)), 12, 48);
+      std::clamp(static_cast<int>(std::lround(2.0 * kPi * radius / kCanopyCellAzimuthM)), 12, 48);
   const int n_th = std::clamp(static_cast<int>(std::lround(profile / kCanopyCellProfileM)), 8, 48);
-  const double az0 = rng.Uniform(0.0, 2.0 * M_PI);  // random seam, per tree
+  const double az0 = rng.Uniform(0.0, 2.0 * kPi);  // random seam, per tree
 
   // Ring radii/heights and azimuth directions, tabulated once per canopy.
   std::vector<double> ring_r(n_th + 1), ring_z(n_th + 1), az_cos(n_az + 1), az_sin(n_az + 1);
   for (int i = 0; i <= n_th; ++i) {
-    const double theta = M_PI * i / n_th;  // polar angle, 0 = bottom pole
+    const double theta = kPi * i / n_th;  // polar angle, 0 = bottom pole
     ring_r[i] = radius * std::sin(theta);
     ring_z[i] = z_widest - (2 * i <= n_th ? h_low : h_up) * std::cos(theta);
   }
   for (int j = 0; j <= n_az; ++j) {
-    const double phi = az0 + 2.0 * M_PI * j / n_az;
+    const double phi = az0 + 2.0 * kPi * j / n_az;
     az_cos[j] = std::cos(phi);
     az_sin[j] = std::sin(phi);
   }

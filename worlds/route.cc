@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/layout.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 
@@ -71,8 +74,8 @@ double Sweep(const Eigen::Vector2d& centre,
              bool ccw) {
   const double a0 = std::atan2(from.y() - centre.y(), from.x() - centre.x());
   const double a1 = std::atan2(to.y() - centre.y(), to.x() - centre.x());
-  const double ccw_sweep = std::fmod(a1 - a0 + 4.0 * M_PI, 2.0 * M_PI);
-  return ccw ? ccw_sweep : -std::fmod(a0 - a1 + 4.0 * M_PI, 2.0 * M_PI);
+  const double ccw_sweep = std::fmod(a1 - a0 + 4.0 * kPi, 2.0 * kPi);
+  return ccw ? ccw_sweep : -std::fmod(a0 - a1 + 4.0 * kPi, 2.0 * kPi);
 }
 
 // Headland U-turn from the current end point (heading `dir` * x) to the point `lateral_m` away

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/layout.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 namespace {
@@ -31,7 +34,7 @@ void AppendCylinder(
   const int base = static_cast<int>(mesh->vertices.size());
   for (const Eigen::Vector3d& end : {a, b}) {
     for (int k = 0; k < sides; ++k) {
-      const double phi = 2.0 * M_PI * k / sides;
+      const double phi = 2.0 * kPi * k / sides;
       mesh->vertices.push_back(
           (end + radius_m * (std::cos(phi) * u + std::sin(phi) * w)).cast<float>());
     }

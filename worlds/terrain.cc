@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace worlds {
 
 namespace {
@@ -30,12 +34,12 @@ Heightfield GenerateTerrain(const TerrainConfig& config,
   // Draw the waves first so the stream does not depend on the grid size.
   Wave waves[kTerrainWaves];
   for (Wave& w : waves) {
-    const double direction = rng.Uniform(0.0, 2.0 * M_PI);
+    const double direction = rng.Uniform(0.0, 2.0 * kPi);
     const double wavelength = config.wavelength_m * rng.Uniform(0.75, 1.35);
-    const double k = 2.0 * M_PI / wavelength;
+    const double k = 2.0 * kPi / wavelength;
     w.kx = k * std::cos(direction);
     w.ky = k * std::sin(direction);
-    w.phase_rad = rng.Uniform(0.0, 2.0 * M_PI);
+    w.phase_rad = rng.Uniform(0.0, 2.0 * kPi);
   }
 
   // Separable evaluation: cos(a + b) = cos a cos b - sin a sin b, per wave.

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/layout.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 
@@ -25,8 +28,8 @@ std::vector<RoughnessWave> DrawIso8608Waves(double gd_n0_m3, double max_cycles_p
     RoughnessWave w;
     w.amplitude_m = std::sqrt(2.0 * band_var);
     w.cycles_per_m = n;
-    w.direction_rad = rng.Uniform(0.0, 2.0 * M_PI);
-    w.phase_rad = rng.Uniform(0.0, 2.0 * M_PI);
+    w.direction_rad = rng.Uniform(0.0, 2.0 * kPi);
+    w.phase_rad = rng.Uniform(0.0, 2.0 * kPi);
     waves.push_back(w);
     edge = next;
   }
@@ -45,7 +48,7 @@ namespace {
 void AddWaves(const std::vector<RoughnessWave>& waves, Heightfield* f) {
   std::vector<double> cx(static_cast<std::size_t>(f->nx)), sx(cx.size());
   for (const RoughnessWave& w : waves) {
-    const double k = 2.0 * M_PI * w.cycles_per_m;
+    const double k = 2.0 * kPi * w.cycles_per_m;
     const double kx = k * std::cos(w.direction_rad);
     const double ky = k * std::sin(w.direction_rad);
     for (int ix = 0; ix < f->nx; ++ix) {

@@ -4,7 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/layout.h"
+
+using glio::units::kDegToRad;
+using glio::units::kPi;
 
 namespace worlds {
 
@@ -12,8 +16,6 @@ namespace {
 
 // Multiplicative variation 1 + sigma * N(0, 1), clamped to +-2.5 sigma.
 double Vary(Rng& rng, double sigma) { return 1.0 + sigma * std::clamp(rng.Normal(), -2.5, 2.5); }
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 }  // namespace
 
@@ -36,7 +38,7 @@ std::vector<Tree> PlaceTrees(const WorldConfig& config, const Heightfield& terra
       const double canopy_radius = config.canopy_radius_m * Vary(rng, 0.08);
       const double canopy_height = config.canopy_height_m * Vary(rng, 0.06);
       const double lean = std::min(std::abs(rng.Normal(0.0, 1.5)), 4.0) * kDegToRad;
-      const double lean_dir = rng.Uniform(0.0, 2.0 * M_PI);
+      const double lean_dir = rng.Uniform(0.0, 2.0 * kPi);
       if (missing) continue;
 
       Tree tree;

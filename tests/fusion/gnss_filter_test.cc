@@ -8,14 +8,15 @@
 
 #include <cmath>
 
+#include "common/units.h"
 #include "fusion/registration.h"
 #include "fusion/voxel_map.h"
 #include "worlds/rng.h"
 
+using glio::units::kDegToRad;
+
 namespace fusion {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Drift covariance of one keyframe: (t, yaw) with these 1-sigmas.
 Eigen::Matrix4d Drift(double sigma_t_m, double sigma_yaw_rad) {
@@ -209,18 +210,18 @@ TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
 
 TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
   Drive d;
-  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDeg));
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDegToRad));
   // At 30 m a registration with a weakly observed yaw (its covariance says 2 degrees) turns the
   // odometry's heading by 2 degrees (about the point at 30 m).
-  const double err = 2.0 * kDeg;
+  const double err = 2.0 * kDegToRad;
   const Eigen::Vector3d c(30.0, 0.0, 0.0);
   d.filter.AddDrift(Drift(0.001, err), c);
   auto yawed = [err, c](const Eigen::Vector3d& p) -> Eigen::Vector3d {
     return c + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (p - c);
   };
-  d.Run(30.0, yawed, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDeg));
+  d.Run(30.0, yawed, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDegToRad));
   // The output frame turns the heading back: psi_c = -2 deg, the position on the truth.
-  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDeg);
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDegToRad);
   const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
   EXPECT_GT((yawed(p) - p).norm(), 0.9);
   EXPECT_LT((d.Output(yawed(p)) - p).norm(), 0.03);
@@ -231,16 +232,16 @@ TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
 // yaw, exact fixes give the track's yaw to the odometry, not to T_W_G.
 TEST(GnssFilter, OdometryYawFromTheStartIsTakenAgainstAPreciseAlignment) {
   GnssFilterConfig c;
-  c.alignment_sigma_rad = 0.05 * kDeg;
+  c.alignment_sigma_rad = 0.05 * kDegToRad;
   c.alignment_sigma_m = 0.02;
-  c.odometry_yaw_sigma_rad = 1.0 * kDeg;
+  c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
   Drive d(c);
-  const double err = 0.5 * kDeg;
+  const double err = 0.5 * kDegToRad;
   auto turned = [err](const Eigen::Vector3d& p) -> Eigen::Vector3d {
     return Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * p;
   };
-  d.Run(80.0, turned, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.001 * kDeg));
-  EXPECT_NEAR(d.filter.x()(7), -err, 0.05 * kDeg);
+  d.Run(80.0, turned, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.001 * kDegToRad));
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.05 * kDegToRad);
   const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
   EXPECT_GT((turned(p) - p).norm(), 0.6);
   EXPECT_LT((d.Output(turned(p)) - p).norm(), 0.05);

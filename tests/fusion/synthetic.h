@@ -13,6 +13,7 @@
 #include <limits>
 #include <vector>
 
+#include "common/units.h"
 #include "fusion/extrinsics.h"
 #include "fusion/gnss.h"
 #include "fusion/imu.h"
@@ -21,7 +22,6 @@
 
 namespace fusion::testing {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGravity = 9.80665;
 
 struct Cylinder {
@@ -197,9 +197,11 @@ inline PointCloud CastScan(const Scene& scene,
     if (dist - radius > m.max_range_m) return;
     const double az = std::atan2(dy, dx);
     const double half =
-        dist <= radius + 0.3 ? kPi : std::asin(std::min(1.0, (radius + 0.3) / dist));
-    const int lo = static_cast<int>(std::floor((az - half + kPi) / (2 * kPi) * kBuckets));
-    const int hi = static_cast<int>(std::floor((az + half + kPi) / (2 * kPi) * kBuckets));
+        dist <= radius + 0.3 ? glio::units::kPi : std::asin(std::min(1.0, (radius + 0.3) / dist));
+    const int lo = static_cast<int>(
+        std::floor((az - half + glio::units::kPi) / (2 * glio::units::kPi) * kBuckets));
+    const int hi = static_cast<int>(
+        std::floor((az + half + glio::units::kPi) / (2 * glio::units::kPi) * kBuckets));
     for (int b = lo; b <= hi; ++b)
       buckets[static_cast<std::size_t>(((b % kBuckets) + kBuckets) % kBuckets)].push_back(id);
   };
@@ -213,16 +215,17 @@ inline PointCloud CastScan(const Scene& scene,
   for (int c = 0; c < m.columns; ++c) {
     const double dt = m.period_s * c / m.columns;
     const Eigen::Isometry3d T_wl = traj(t_start + dt) * ex.T_body_lidar;
-    const double az = 2.0 * kPi * c / m.columns;
+    const double az = 2.0 * glio::units::kPi * c / m.columns;
     for (int r = 0; r < m.rings; ++r) {
       const double el =
           (m.vfov_min_deg + (m.vfov_max_deg - m.vfov_min_deg) * r / std::max(1, m.rings - 1)) *
-          kPi / 180.0;
+          glio::units::kPi / 180.0;
       const Eigen::Vector3d d_l(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                 std::sin(el));
       const Eigen::Vector3d d_w = T_wl.linear() * d_l;
       const double waz = std::atan2(d_w.y(), d_w.x());
-      int bucket = static_cast<int>(std::floor((waz + kPi) / (2 * kPi) * kBuckets));
+      int bucket = static_cast<int>(
+          std::floor((waz + glio::units::kPi) / (2 * glio::units::kPi) * kBuckets));
       bucket = std::clamp(bucket, 0, kBuckets - 1);
       double t_hit = 0.0;
       if (!Intersect(scene, buckets[static_cast<std::size_t>(bucket)], T_wl.translation(), d_w,

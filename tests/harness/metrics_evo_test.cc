@@ -4,8 +4,11 @@
 
 #include <cmath>
 
+#include "common/units.h"
 #include "harness/metrics.h"
 #include "worlds/rng.h"
+
+using glio::units::kPi;
 
 namespace harness {
 namespace {
@@ -203,7 +206,7 @@ TEST(MetricsAte, HandComputedTranslationAndSmallAngle) {
   }
   const reports::AteBlock b = ComputeAte(gt, est);
   EXPECT_DOUBLE_EQ(b.trans_m.rmse, 5.0);
-  EXPECT_NEAR(b.rot_deg.mean, 1e-7 * 180.0 / M_PI, 1e-15);
+  EXPECT_NEAR(b.rot_deg.mean, 1e-7 * 180.0 / kPi, 1e-15);
   EXPECT_NEAR(RotationAngleRad(Eigen::AngleAxisd(3.0, Eigen::Vector3d::UnitX()).toRotationMatrix()),
               3.0, 1e-12);
 }

@@ -5,12 +5,14 @@
 
 #include <cmath>
 
+#include "common/units.h"
 #include "harness/metrics.h"
+
+using glio::units::kDegToRad;
+using glio::units::kPi;
 
 namespace harness {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 Eigen::Quaterniond Yaw(double rad) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ()));
@@ -24,7 +26,7 @@ Trajectory Serpentine() {
     const bool forward = lane % 2 == 0;
     for (int i = 0; i <= 300; ++i, t += 0.1) {
       const double x = forward ? 0.1 * i : 30.0 - 0.1 * i;
-      gt.Push(t, Eigen::Vector3d(x, 3.5 * lane, 0.0), Yaw(forward ? 0.0 : M_PI));
+      gt.Push(t, Eigen::Vector3d(x, 3.5 * lane, 0.0), Yaw(forward ? 0.0 : kPi));
     }
   }
   return gt;
@@ -66,7 +68,8 @@ TEST(MetricsHonest, PosYawLeavesRollAndPitchErrorsVisible) {
   // The estimate believes the plane tilted by 2 deg of roll (positions and attitudes alike):
   // se3 rotates the tilt away, posyaw cannot, so the 2 deg stay in its rotation error.
   const Trajectory gt = Serpentine();
-  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(2.0 * kDeg, Eigen::Vector3d::UnitX()).matrix();
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(2.0 * kDegToRad, Eigen::Vector3d::UnitX()).matrix();
   const Trajectory est = Moved(gt, tilt, Eigen::Vector3d::Zero());
   const reports::AteBlock se3 = ComputeAte(gt, AlignTrajectory(gt, est, AlignMode::kSe3));
   const reports::AteBlock posyaw = ComputeAte(gt, AlignTrajectory(gt, est, AlignMode::kPosYaw));

@@ -7,13 +7,17 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace reports {
 namespace {
 
 // Truth along +y (yaw 90 deg) at 1 m/s, 10 Hz; the estimate 0.3 m ahead and 0.2 m to the right.
 std::pair<Trajectory, Trajectory> AlongY() {
   Trajectory gt, est;
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
   for (int i = 0; i <= 200; ++i) {
     const double t = 0.1 * i;
     gt.Push(t, Eigen::Vector3d(0.0, t, 0.0), q);

@@ -10,8 +10,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/units.h"
 #include "reports/html.h"
 #include "reports/run_folder.h"
+
+using glio::units::kPi;
 
 namespace reports {
 namespace {
@@ -57,7 +60,7 @@ RunFolder SampleRun() {
     if (t < 40) {
       p = {t, 1.75, 0};
     } else if (t < 45) {
-      const double a = (t - 40) / 5 * M_PI;
+      const double a = (t - 40) / 5 * kPi;
       p = {40 + 1.75 * std::sin(a), 3.5 - 1.75 * std::cos(a), 0};
     } else {
       p = {40 - (t - 45), 5.25, 0};

@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace reports {
 namespace {
 
@@ -44,7 +48,7 @@ TEST(RasterTest, FilledShapesCoverTheirArea) {
   for (int y = 0; y < 200; ++y) {
     for (int x = 0; x < 200; ++x) covered += (255 - c.At(x, y).r) / 255.0;
   }
-  EXPECT_NEAR(covered, M_PI * 30.0 * 30.0, 30.0);
+  EXPECT_NEAR(covered, kPi * 30.0 * 30.0, 30.0);
   EXPECT_EQ(c.At(100, 100), palette::kBlack);
   EXPECT_EQ(c.At(100, 140), palette::kWhite);
 

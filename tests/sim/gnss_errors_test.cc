@@ -9,7 +9,10 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
 #include "test_meshes.h"
+
+using glio::units::kDegToRad;
 
 namespace sim {
 namespace {
@@ -17,10 +20,8 @@ namespace {
 using fusion::GnssStatus;
 using sim_test::AddQuad;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 Eigen::Vector3d Los(double azimuth_deg, double elevation_deg) {
-  const double az = azimuth_deg * kDeg, el = elevation_deg * kDeg;
+  const double az = azimuth_deg * kDegToRad, el = elevation_deg * kDegToRad;
   return {std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)};
 }
 
@@ -61,7 +62,7 @@ TEST(GnssErrorsTest, CarrierErrorIsBoundedByAQuarterWavelength) {
   }
   EXPECT_GT(max_err, 0.9 * kL1Wavelength_m / 4.0);
   EXPECT_EQ(CarrierMultipathError_m(1.0, 0.0, kL1Wavelength_m), 0.0);
-  EXPECT_NEAR(ReflectionExcessPath_m(5.0, 60.0 * kDeg), 5.0, 1e-12);
+  EXPECT_NEAR(ReflectionExcessPath_m(5.0, 60.0 * kDegToRad), 5.0, 1e-12);
 }
 
 TEST(GnssErrorsTest, NlosBiasGrowsWithTheReflectorDistanceAndIsZeroUnderAClearSky) {
@@ -77,7 +78,7 @@ TEST(GnssErrorsTest, NlosBiasGrowsWithTheReflectorDistanceAndIsZeroUnderAClearSk
     const NlosErrors e = ComputeNlosErrors(config, scene, antenna, tracked, clear);
     ASSERT_EQ(e.reflected_sats, 1) << "d " << d;
     std::vector<double> bias(tracked.size(), 0.0);
-    bias.back() = 2.0 * d * std::cos(30.0 * kDeg);  // 2 d cos(el)
+    bias.back() = 2.0 * d * std::cos(30.0 * kDegToRad);  // 2 d cos(el)
     EXPECT_LT((e.code_error_enu_m - ProjectRangeErrors(tracked, bias)).norm(), 1e-4) << "d " << d;
     EXPECT_GT(e.code_error_enu_m.norm(), last_norm) << "d " << d;
     last_norm = e.code_error_enu_m.norm();

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
 #include "fusion/extrinsics.h"
 #include "sim/imu_model.h"
 #include "sim/physics.h"
 #include "worlds/generate.h"
+
+using glio::units::kPi;
 
 namespace sim {
 namespace {
@@ -97,11 +100,11 @@ TEST(ImuTest, BiasRandomWalkShowsHalfSlope) {
 
 TEST(ImuTest, PresetsAndOverrides) {
   const ImuNoiseParams mti630 = ResolveImuNoise(ImuConfig{});
-  EXPECT_NEAR(mti630.gyro_noise_density_radps_rthz, 0.007 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(mti630.gyro_noise_density_radps_rthz, 0.007 * kPi / 180.0, 1e-12);
   EXPECT_NEAR(mti630.accel_noise_density_mps2_rthz, 60e-6 * 9.80665, 1e-12);
   // 8 deg/h bias instability -> 0.664 * B * sqrt(3 / 100 s).
   EXPECT_NEAR(mti630.gyro_bias_random_walk_radps2_rthz,
-              0.664 * 8.0 * M_PI / 180.0 / 3600.0 * std::sqrt(0.03), 1e-12);
+              0.664 * 8.0 * kPi / 180.0 / 3600.0 * std::sqrt(0.03), 1e-12);
   ImuConfig low;
   low.preset = "mti_1";
   const ImuNoiseParams mti1 = ResolveImuNoise(low);

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/units.h"
 #include "sim/lidar.h"
 #include "test_meshes.h"
 
+using glio::units::kDegToRad;
+
 namespace sim {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 using sim_test::AddQuad;
 
@@ -64,8 +65,8 @@ TEST(LidarCalibrationTest, BeamErrorsHaveTheirSigmaAndAreFixedPerSeed) {
     for (double x : v) s += x * x;
     return std::sqrt(s / static_cast<double>(v.size()));
   };
-  EXPECT_NEAR(rms(ea.elevation_rad), 0.1 * kDeg, 0.1 * 0.1 * kDeg);
-  EXPECT_NEAR(rms(ea.azimuth_rad), 0.2 * kDeg, 0.1 * 0.2 * kDeg);
+  EXPECT_NEAR(rms(ea.elevation_rad), 0.1 * kDegToRad, 0.1 * 0.1 * kDegToRad);
+  EXPECT_NEAR(rms(ea.azimuth_rad), 0.2 * kDegToRad, 0.1 * 0.2 * kDegToRad);
   EXPECT_NEAR(rms(ea.range_bias_m), 0.03, 0.003);
 }
 

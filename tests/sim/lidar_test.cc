@@ -1,6 +1,5 @@
 // Tests the spinning LiDAR simulator (sim/lidar.h): geometry of returns, range noise, firing
 // times, motion distortion, porous canopies, presets and thread-count determinism.
-#include "test_meshes.h"
 #include "sim/lidar.h"
 
 #include <gtest/gtest.h>
@@ -10,10 +9,13 @@
 #include <cstring>
 #include <vector>
 
+#include "common/units.h"
+#include "test_meshes.h"
+
+using glio::units::kPi;
+
 namespace sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using sim_test::AddQuad;
 

@@ -9,10 +9,13 @@
 #include <cstdio>
 #include <string>
 
+#include "common/units.h"
 #include "fusion/extrinsics.h"
 #include "sim/controller.h"
 #include "sim/mjcf.h"
 #include "worlds/generate.h"
+
+using glio::units::kPi;
 
 namespace sim {
 namespace {
@@ -124,7 +127,7 @@ TEST(PhysicsTest, FollowsRowsAndCompletesSerpentineWithoutTipping) {
   const DriveResult run = Drive(world, robot, 40.0);
   EXPECT_TRUE(run.finished);
   EXPECT_LT(run.max_row_cte_m, 0.2);
-  EXPECT_LT(run.max_tilt_rad, 10.0 * M_PI / 180.0);
+  EXPECT_LT(run.max_tilt_rad, 10.0 * kPi / 180.0);
   EXPECT_LT(run.max_sink_m, 0.03);
   EXPECT_LT(run.max_rise_m, 0.05);
   // Stopped at the route end.

@@ -8,8 +8,11 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
 #include "sim/simulator.h"
 #include "worlds/generate.h"
+
+using glio::units::kPi;
 
 namespace sim {
 namespace {
@@ -145,9 +148,9 @@ TEST(SimulatorClockTest, LidarIsMountedWithTheExtrinsicError) {
   const Eigen::Isometry3d T_nominal_true = setup.extrinsics.T_body_lidar.inverse() * T_true;
   const double angle_rad = Eigen::AngleAxisd(T_nominal_true.linear()).angle();
   // Yaw 1 deg then pitch -0.5 deg compose to acos((tr R - 1) / 2).
-  const Eigen::Matrix3d R = fusion::RotationFromRpy(0.0, -0.5 * M_PI / 180.0, M_PI / 180.0);
+  const Eigen::Matrix3d R = fusion::RotationFromRpy(0.0, -0.5 * kPi / 180.0, kPi / 180.0);
   EXPECT_NEAR(angle_rad, std::acos((R.trace() - 1.0) / 2.0), 1e-12);
-  EXPECT_NEAR(angle_rad * 180.0 / M_PI, 1.118, 0.001);
+  EXPECT_NEAR(angle_rad * 180.0 / kPi, 1.118, 0.001);
   EXPECT_LT((T_nominal_true.translation() - Eigen::Vector3d(0.03, 0, 0)).norm(), 1e-12);
   // Without an error the mount is the nominal one, exactly.
   const SimSetup nominal = SmallSetup();

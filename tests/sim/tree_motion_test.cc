@@ -7,15 +7,17 @@
 #include <cstring>
 #include <vector>
 
+#include "common/units.h"
 #include "sim/embree_scene.h"
 #include "sim/lidar.h"
 #include "worlds/generate.h"
 #include "worlds/meshes.h"
 
+using glio::units::kPi;
+
 namespace sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kAmplitudeRad = 0.03;
 constexpr double kFrequencyHz = 2.0;
 

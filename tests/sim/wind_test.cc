@@ -7,6 +7,10 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
+
+using glio::units::kPi;
+
 namespace sim {
 namespace {
 
@@ -91,11 +95,11 @@ TEST(Wind, ReleasedTreeRingsAtItsFirstModeWithItsDamping) {
   }
   ASSERT_GE(up.size(), 5u);
   const double f_hz = (up.size() - 1) / (up.back() - up.front());
-  const double fd_hz = tree.omega_radps / (2.0 * M_PI) * std::sqrt(1.0 - 0.05 * 0.05);
+  const double fd_hz = tree.omega_radps / (2.0 * kPi) * std::sqrt(1.0 - 0.05 * 0.05);
   EXPECT_NEAR(f_hz, fd_hz, 0.02 * fd_hz);
   ASSERT_GE(peaks.size(), 6u);
   // Half-cycle decrement: ln(a_k / a_{k+1}) = pi zeta / sqrt(1 - zeta^2).
-  const double zeta = std::log(peaks[0] / peaks[4]) / 4.0 / M_PI;
+  const double zeta = std::log(peaks[0] / peaks[4]) / 4.0 / kPi;
   EXPECT_NEAR(zeta, 0.05, 0.01);
 }
 

@@ -5,8 +5,11 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
 #include "worlds/generate.h"
 #include "worlds/meshes.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 namespace {
@@ -104,7 +107,7 @@ double OpenFraction(double porosity, const Eigen::Vector3d& dir, int* lines_thro
 TEST(CanopyTest, OpenFractionOfStraightLinesEqualsPorosity) {
   const Eigen::Vector3d directions[] = {
       Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-      Eigen::Vector3d(std::cos(0.5), std::sin(0.5), std::tan(10.0 * M_PI / 180.0))};
+      Eigen::Vector3d(std::cos(0.5), std::sin(0.5), std::tan(10.0 * kPi / 180.0))};
   for (double porosity : {0.0, 0.1, 0.3, 0.5, 0.8, 1.0}) {
     for (int d = 0; d < 3; ++d) {
       int through = 0;

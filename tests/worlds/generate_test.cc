@@ -8,8 +8,11 @@
 #include <cstring>
 #include <map>
 
+#include "common/units.h"
 #include "worlds/layout.h"
 #include "worlds/rng.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 namespace {
@@ -110,7 +113,7 @@ TEST(GenerateTest, TreesStandOnTheTerrainAndVary) {
   for (const Tree& t : world.trees) {
     EXPECT_NEAR(t.base_m.z(), world.terrain.HeightAt(t.base_m.x(), t.base_m.y()), 1e-9);
     EXPECT_NEAR(t.axis.norm(), 1.0, 1e-12);
-    EXPECT_GT(t.axis.z(), std::cos(4.01 * M_PI / 180.0));
+    EXPECT_GT(t.axis.z(), std::cos(4.01 * kPi / 180.0));
     EXPECT_LT(t.canopy_bottom_m, t.canopy_top_m);
     r_min = std::min(r_min, t.canopy_radius_m);
     r_max = std::max(r_max, t.canopy_radius_m);

@@ -7,8 +7,11 @@
 
 #include <cmath>
 
+#include "common/units.h"
 #include "worlds/generate.h"
 #include "worlds/layout.h"
+
+using glio::units::kPi;
 
 namespace worlds {
 namespace {
@@ -37,7 +40,7 @@ TEST(TerrainRoughness, FloorHeightHasTheStandardVarianceOverSeeds) {
     Rng rng(static_cast<std::uint64_t>(1000 + s));
     double z = 0.0;
     for (const RoughnessWave& w : DrawIso8608Waves(gd, 2.0, rng)) {
-      const double k = 2.0 * M_PI * w.cycles_per_m;
+      const double k = 2.0 * kPi * w.cycles_per_m;
       z += w.amplitude_m *
            std::cos(k * (std::cos(w.direction_rad) * p.x() + std::sin(w.direction_rad) * p.y()) +
                     w.phase_rad);

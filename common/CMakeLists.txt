@@ -1,0 +1,2 @@
+# Header-only constants of every module (units.h); links nothing.
+glio_module(glio_common)
