@@ -20,6 +20,8 @@
 //    The GNSS-weighted prior and observer input above are gnss_fusion: paper.
 #include "fusion/odometry.h"
 
+#include "common/units.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -685,7 +687,7 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
     const Eigen::Vector3f tc = correction.translation().cast<float>();
     for (Eigen::Vector3f& p : deskewed_world_) p = Rc * p + tc;
     keyframe = keyframes_.IsKeyframe(T_meas, config_.keyframe_distance_m,
-                                     config_.keyframe_rotation_deg * Extrinsics::kPi / 180.0);
+                                     config_.keyframe_rotation_deg * glio::units::kPi / 180.0);
     if (keyframe || config_.map_every_scan || !UsesImu() || !map_has_data_) {
       map_.AddPoints(deskewed_world_);
       map_has_data_ = true;
@@ -755,7 +757,7 @@ void Odometry::StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& co
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(reg_cov_.topLeftCorner<3, 3>());
   rec->reg_sigma_min_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
   rec->reg_sigma_max_m = std::sqrt(std::max(0.0, es.eigenvalues()(2)));
-  rec->reg_sigma_yaw_deg = std::sqrt(std::max(0.0, reg_cov_(5, 5))) * 180.0 / Extrinsics::kPi;
+  rec->reg_sigma_yaw_deg = std::sqrt(std::max(0.0, reg_cov_(5, 5))) * 180.0 / glio::units::kPi;
 }
 
 void Odometry::PublishScan(
@@ -852,7 +854,7 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     fc.alignment_sigma_m = alignment_.sigma_m();
     fc.alignment_sigma_rad =
         std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
-    fc.odometry_yaw_sigma_rad = config_.gnss_odometry_yaw_sigma_deg * Extrinsics::kPi / 180.0;
+    fc.odometry_yaw_sigma_rad = config_.gnss_odometry_yaw_sigma_deg * glio::units::kPi / 180.0;
     filter_ = GnssFilter(fc);
     filter_.Initialize(t_end);
     filter_T_world_enu0_ = alignment_.T_world_enu();
