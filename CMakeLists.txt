@@ -38,7 +38,7 @@ if(GLIO_SANITIZE)
 endif()
 
 # Every module library target; each folder owns its own CMakeLists.txt.
-foreach(module common fusion worlds sim reports harness app)
+foreach(module common fusion worlds sim reports metrics datasets harness app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

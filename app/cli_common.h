@@ -44,7 +44,7 @@ struct ExternalArgs {
 // Adds --external (repeatable), --external-format and --external-time-limit to `cmd`.
 void AddExternalArgs(CLI::App* cmd, ExternalArgs* args);
 
-// Loads, overrides and validates the scenario; throws harness::InputError (exit 2) on bad input.
+// Loads, overrides and validates the scenario; throws glio::InputError (exit 2) on bad input.
 harness::Scenario LoadScenarioArgs(const ScenarioArgs& args);
 
 // Creates the output folder `dir` given by `option` (e.g. "--out"); exit 2 with one line when it

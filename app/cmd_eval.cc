@@ -8,7 +8,7 @@
 #include <string>
 
 #include "app/cli_common.h"
-#include "harness/metrics.h"
+#include "metrics/metrics.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 

@@ -10,10 +10,10 @@
 #include <thread>
 
 #include "app/cli_common.h"
+#include "common/input_error.h"
 #include "harness/progress.h"
 #include "harness/realism.h"
 #include "harness/realism_ablation.h"
-#include "harness/scenario_error.h"
 #include "harness/scenario_loader.h"
 
 namespace app {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "app/cli_common.h"
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "harness/dataset_record.h"
 #include "harness/progress.h"
 

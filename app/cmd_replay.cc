@@ -9,12 +9,12 @@
 #include <string>
 
 #include "app/cli_common.h"
-#include "harness/dataset.h"
+#include "common/input_error.h"
+#include "datasets/dataset.h"
 #include "harness/loop.h"
 #include "harness/progress.h"
 #include "harness/replay.h"
 #include "harness/run.h"
-#include "harness/scenario_error.h"
 
 namespace app {
 namespace {
@@ -80,9 +80,9 @@ void Replay(const ReplayArgs& args) {
   const harness::ReplayScore score =
       harness::WriteReplayFolder(args.out_dir, options, config, result, gt);
   for (const std::string& w : result.read.warnings)
-    std::fprintf(stderr, "warning: %s\n", harness::OneLine(w).c_str());
+    std::fprintf(stderr, "warning: %s\n", glio::OneLine(w).c_str());
   for (const std::string& w : score.warnings)
-    std::fprintf(stderr, "warning: %s\n", harness::OneLine(w).c_str());
+    std::fprintf(stderr, "warning: %s\n", glio::OneLine(w).c_str());
   if (!args.quiet) {
     std::fputs(harness::FormatSummaryTable(score.report).c_str(), stdout);
     std::printf(

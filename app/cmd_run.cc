@@ -66,7 +66,7 @@ int RunExternals(const RunArgs& args, const harness::Scenario& scenario, const s
 std::vector<std::string> ModesOf(const std::string& mode, const harness::Scenario& scenario) {
   if (mode.empty()) return scenario.modes;
   if (mode == "all") return {"glio", "lio", "lo", "gnss"};
-  harness::ParseMode(mode);  // throws InputError on an unknown name
+  harness::ParseMode(mode);  // throws glio::InputError on an unknown name
   return {mode};
 }
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "app/cli_common.h"
-#include "harness/mode_traits.h"
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/score.h"
+#include "metrics/mode_traits.h"
 #include "reports/tum_io.h"
 
 namespace app {
@@ -66,7 +66,7 @@ void Score(const ScoreArgs& args) {
     failed = harness::AddEstimatesToRunFolder(args.run_dir, estimates);
   } catch (const reports::FileFormatError& e) {
     throw ExitError(2, fmt::format("glio score: {}", e.what()));
-  } catch (const harness::InputError& e) {
+  } catch (const glio::InputError& e) {
     throw ExitError(2, fmt::format("glio score: {}", e.what()));
   }
   for (const auto& [name, reason] : failed)

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "app/cli_common.h"
+#include "common/input_error.h"
 #include "harness/external.h"
 #include "harness/progress.h"
-#include "harness/scenario_error.h"
 #include "harness/scenario_loader.h"
 #include "harness/sweep.h"
 #include "harness/sweep_manifest.h"
@@ -59,8 +59,8 @@ harness::SweepPlan PlanSweep(const SweepArgs& args, const harness::Scenario& bas
     for (const auto& [key, value] : run.sets) sets.push_back(key + "=" + value);
     try {
       harness::LoadScenario(plan.scenario_path, sets, run.seed);
-    } catch (const harness::InputError& e) {
-      throw harness::InputError(std::string(e.what()) + " (in sweep run " + run.name + ")");
+    } catch (const glio::InputError& e) {
+      throw glio::InputError(std::string(e.what()) + " (in sweep run " + run.name + ")");
     }
   }
   return plan;

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "app/cli_common.h"
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/scenario_loader.h"
 
 int main(int argc, char** argv) {
@@ -37,16 +37,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: glio: " << harness::OneLine(e.what()) << " (see 'glio --help')\n";
+    std::cerr << "error: glio: " << glio::OneLine(e.what()) << " (see 'glio --help')\n";
     return 2;
-  } catch (const harness::InputError& e) {
-    std::cerr << "error: " << harness::OneLine(e.what()) << '\n';
+  } catch (const glio::InputError& e) {
+    std::cerr << "error: " << glio::OneLine(e.what()) << '\n';
     return e.exit_code();
   } catch (const app::ExitError& e) {
-    if (*e.what() != '\0') std::cerr << "error: " << harness::OneLine(e.what()) << '\n';
+    if (*e.what() != '\0') std::cerr << "error: " << glio::OneLine(e.what()) << '\n';
     return e.exit_code();
   } catch (const std::exception& e) {
-    std::cerr << "error: " << harness::OneLine(e.what()) << '\n';
+    std::cerr << "error: " << glio::OneLine(e.what()) << '\n';
     return 1;
   }
   return 0;

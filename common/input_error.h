@@ -1,13 +1,13 @@
-// The error of bad user input (scenario files, --set, --seed): one line naming the file, line or
-// option, the key and what was expected. The CLI prints "error: <what()>" and exits with
-// exit_code() (2: bad input).
+// The error of bad user input (scenario files, --set, --seed, datasets, trajectory files): one
+// line naming the file, line or option, the key and what was expected. The CLI prints "error:
+// <what()>" and exits with exit_code() (2: bad input).
 #pragma once
 
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 
-namespace harness {
+namespace glio {
 
 class InputError : public std::runtime_error {
  public:
@@ -47,4 +47,4 @@ inline std::string OneLine(const std::string& text, std::size_t max_chars = 2000
   return out;
 }
 
-}  // namespace harness
+}  // namespace glio

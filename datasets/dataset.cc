@@ -1,4 +1,4 @@
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -9,9 +9,9 @@
 #include <limits>
 #include <sstream>
 
-#include "harness/dataset_checks.h"
-#include "harness/dataset_internal.h"
-#include "harness/dataset_point_time.h"
+#include "datasets/dataset_checks.h"
+#include "datasets/dataset_internal.h"
+#include "datasets/dataset_point_time.h"
 
 namespace harness {
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "harness/dataset_ros_write.h"
+#include "datasets/dataset_ros_write.h"
 
 namespace harness::internal {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <map>
 
-#include "harness/dataset_internal.h"
-#include "harness/dataset_ros_read.h"
+#include "datasets/dataset_internal.h"
+#include "datasets/dataset_ros_read.h"
 
 namespace harness::internal {
 namespace {

@@ -1,5 +1,5 @@
 // Plausibility checks of recorded sensor data (see dataset_checks.h for the bounds' sources).
-#include "harness/dataset_checks.h"
+#include "datasets/dataset_checks.h"
 
 #include <fmt/format.h>
 

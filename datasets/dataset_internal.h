@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "reports/tum_io.h"
 
 namespace harness::internal {

@@ -29,9 +29,9 @@
 #include <optional>
 #include <sstream>
 
-#include "harness/dataset_checks.h"
-#include "harness/dataset_internal.h"
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
+#include "datasets/dataset_checks.h"
+#include "datasets/dataset_internal.h"
 
 namespace harness::internal {
 namespace {
@@ -255,7 +255,7 @@ double Number(const fs::path& file, int line, const std::string& cell, const cha
   while (end != nullptr && (*end == ' ' || *end == '\t')) ++end;
   if (end == cell.c_str() || *end != '\0' || !std::isfinite(v)) {
     throw DatasetError(fmt::format("{}:{}: column {}: expected a finite number, got '{}'",
-                                   file.string(), line, column, OneLine(cell, 80)));
+                                   file.string(), line, column, glio::OneLine(cell, 80)));
   }
   return v;
 }
@@ -267,7 +267,7 @@ std::size_t Count(const fs::path& file, int line, const std::string& cell, const
   if (!(v >= 0.0 && v < 0x1p53 && v == std::floor(v))) {
     throw DatasetError(
         fmt::format("{}:{}: column {}: expected a count (a whole number >= 0), got '{}'",
-                    file.string(), line, column, OneLine(cell, 80)));
+                    file.string(), line, column, glio::OneLine(cell, 80)));
   }
   return static_cast<std::size_t>(v);
 }

@@ -14,10 +14,10 @@
 #include <memory>
 #include <set>
 
-#include "harness/dataset_mcap_cdr.h"
-#include "harness/dataset_mcap_file.h"
-#include "harness/dataset_ros_read.h"
-#include "harness/dataset_ros_write.h"
+#include "datasets/dataset_mcap_cdr.h"
+#include "datasets/dataset_mcap_file.h"
+#include "datasets/dataset_ros_read.h"
+#include "datasets/dataset_ros_write.h"
 
 namespace harness::internal {
 namespace {

@@ -1,6 +1,6 @@
 // CDR encoding and decoding of the ROS 2 messages of the MCAP datasets: one Serialize per type,
 // run by a writing or a reading archive, so that both directions share the field order.
-#include "harness/dataset_mcap_cdr.h"
+#include "datasets/dataset_mcap_cdr.h"
 
 #include <fmt/format.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -14,7 +14,7 @@
 
 #include <cstring>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 
 namespace harness::internal::mcap {
 namespace {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/dataset_mcap_records.h"
+#include "datasets/dataset_mcap_records.h"
 
 namespace harness::internal::mcap {
 

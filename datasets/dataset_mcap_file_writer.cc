@@ -4,8 +4,8 @@
 #include <cerrno>
 #include <cstring>
 
-#include "harness/dataset.h"
-#include "harness/dataset_mcap_file.h"
+#include "datasets/dataset.h"
+#include "datasets/dataset_mcap_file.h"
 
 namespace harness::internal::mcap {
 namespace {

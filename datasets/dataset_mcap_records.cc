@@ -1,5 +1,5 @@
 // MCAP building blocks: CRC32, compression, little-endian writing and bounds-checked reading.
-#include "harness/dataset_mcap_records.h"
+#include "datasets/dataset_mcap_records.h"
 
 #include <fmt/format.h>
 #include <lz4frame.h>
@@ -8,7 +8,7 @@
 #include <array>
 #include <cstring>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 
 namespace harness::internal::mcap {
 namespace {

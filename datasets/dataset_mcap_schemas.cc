@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/dataset_mcap_cdr.h"
+#include "datasets/dataset_mcap_cdr.h"
 
 namespace harness::internal::mcap {
 namespace {

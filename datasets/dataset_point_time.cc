@@ -1,4 +1,4 @@
-#include "harness/dataset_point_time.h"
+#include "datasets/dataset_point_time.h"
 
 #include <fmt/format.h>
 

@@ -7,9 +7,9 @@
 #include <cstring>
 #include <limits>
 
-#include "harness/dataset_internal.h"
-#include "harness/dataset_point_time.h"
-#include "harness/dataset_ros_decode.h"
+#include "datasets/dataset_internal.h"
+#include "datasets/dataset_point_time.h"
+#include "datasets/dataset_ros_decode.h"
 
 namespace harness::internal {
 namespace {

@@ -1,5 +1,5 @@
 // Decoding of the ROS sensor messages shared by the ROS1 bag and ROS 2 MCAP readers.
-#include "harness/dataset_ros_decode.h"
+#include "datasets/dataset_ros_decode.h"
 
 #include <fmt/format.h>
 #include <sensor_msgs/PointField.h>
@@ -10,9 +10,9 @@
 #include <limits>
 #include <optional>
 
-#include "harness/dataset_checks.h"
-#include "harness/dataset_internal.h"
-#include "harness/dataset_point_time.h"
+#include "datasets/dataset_checks.h"
+#include "datasets/dataset_internal.h"
+#include "datasets/dataset_point_time.h"
 
 namespace harness::internal {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "harness/dataset_ros_write.h"
+#include "datasets/dataset_ros_write.h"
 
 namespace harness::internal {
 namespace {

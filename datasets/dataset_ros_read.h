@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/dataset_internal.h"
-#include "harness/dataset_ros_decode.h"
+#include "datasets/dataset_internal.h"
+#include "datasets/dataset_ros_decode.h"
 
 namespace harness::internal {
 

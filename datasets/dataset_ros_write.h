@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "harness/dataset_internal.h"
+#include "datasets/dataset_internal.h"
 
 namespace harness::internal {
 

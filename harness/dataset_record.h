@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <functional>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "harness/scenario.h"
 
 namespace harness {

@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "common/input_error.h"
 #include "harness/dataset_record.h"
-#include "harness/mode_traits.h"
-#include "harness/scenario_error.h"
 #include "harness/subprocess.h"
+#include "metrics/mode_traits.h"
 #include "reports/tum_io.h"
 
 namespace harness {
@@ -35,7 +35,7 @@ std::string Replace(std::string text, const std::string& key, const std::string&
 void RecordDataset(const Scenario& scenario, const std::string& path, const std::string& format) {
   WriteOptions options;
   if (!ParseDatasetFormat(format, &options.format)) {
-    throw InputError("--external-format: expected kitti or bag, got '" + format + "'");
+    throw glio::InputError("--external-format: expected kitti or bag, got '" + format + "'");
   }
   const DatasetMetadata metadata = RecordMetadata(scenario, CloudLayout::kVelodyne);
   DatasetWriter writer(path, metadata, options);
@@ -95,16 +95,17 @@ ExternalEstimator ParseExternal(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   ExternalEstimator e;
   if (eq == std::string::npos || eq == 0) {
-    throw InputError("--external " + spec + ": expected NAME='CMD {dataset} {out}'");
+    throw glio::InputError("--external " + spec + ": expected NAME='CMD {dataset} {out}'");
   }
   e.name = spec.substr(0, eq);
   e.command = spec.substr(eq + 1);
   if (!IsValidModeName(e.name)) {
-    throw InputError("--external " + spec + ": the name must be 1-64 letters, digits, _ or -");
+    throw glio::InputError("--external " + spec +
+                           ": the name must be 1-64 letters, digits, _ or -");
   }
   if (e.command.find("{out}") == std::string::npos) {
-    throw InputError("--external " + spec +
-                     ": the command must name {out}, where it writes its TUM estimate");
+    throw glio::InputError("--external " + spec +
+                           ": the command must name {out}, where it writes its TUM estimate");
   }
   return e;
 }

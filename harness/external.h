@@ -17,7 +17,7 @@ struct ExternalEstimator {
   std::string command;  // {dataset} and {out} are replaced by shell-quoted paths
 };
 
-// Parses NAME=CMD; throws InputError (exit 2) naming the option on a bad name or an empty
+// Parses NAME=CMD; throws glio::InputError (exit 2) naming the option on a bad name or an empty
 // command, or a command that names neither {dataset} nor {out}.
 ExternalEstimator ParseExternal(const std::string& spec);
 

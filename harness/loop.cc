@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "common/input_error.h"
 #include "harness/fault_scores.h"
-#include "harness/scenario_error.h"
 #include "worlds/generate.h"
 
 namespace harness {
@@ -61,7 +61,8 @@ fusion::Mode ParseMode(const std::string& name) {
   if (name == "lio") return fusion::Mode::kLio;
   if (name == "lo") return fusion::Mode::kLo;
   if (name == "gnss") return fusion::Mode::kGnss;
-  throw InputError(fmt::format("unknown fusion mode '{}' (expected glio, lio, lo or gnss)", name));
+  throw glio::InputError(
+      fmt::format("unknown fusion mode '{}' (expected glio, lio, lo or gnss)", name));
 }
 
 sim::SimSetup MakeSimSetup(const Scenario& scenario) {

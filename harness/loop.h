@@ -12,8 +12,8 @@
 #include "fusion/odometry.h"
 #include "harness/estimator.h"
 #include "harness/faults.h"
-#include "harness/metrics_outages.h"
 #include "harness/scenario.h"
+#include "metrics/metrics_outages.h"
 #include "reports/csv_io.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
@@ -22,7 +22,7 @@
 
 namespace harness {
 
-// Parses a mode name (glio | lio | lo); throws InputError otherwise.
+// Parses a mode name (glio | lio | lo); throws glio::InputError otherwise.
 fusion::Mode ParseMode(const std::string& name);
 
 // The fusion time of each processed scan, from the core's own stage timer (a scan that waited

@@ -13,8 +13,8 @@
 
 #include "common/units.h"
 #include "harness/loop.h"
-#include "harness/metrics.h"
 #include "harness/run.h"
+#include "metrics/metrics.h"
 #include "reports/run_folder.h"
 
 using glio::units::kDegToRad;

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "datasets/dataset.h"
 #include "fusion/config.h"
 #include "fusion/extrinsics.h"
 #include "fusion/odometry.h"
-#include "harness/dataset.h"
-#include "harness/metrics_outages.h"
+#include "metrics/metrics_outages.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 

@@ -8,11 +8,11 @@
 
 #include "glio_git_commit.h"  // generated: GLIO_GIT_COMMIT
 #include "harness/fault_scores.h"
-#include "harness/metrics.h"
 #include "harness/progress.h"
 #include "harness/run_images.h"
 #include "harness/scenario_loader.h"
 #include "harness/score.h"
+#include "metrics/metrics.h"
 #include "reports/run_folder.h"
 
 namespace harness {

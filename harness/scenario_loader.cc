@@ -56,16 +56,17 @@ std::string ReadFile(const std::string& path) {
   std::error_code ec;
   const std::filesystem::path file(path);
   if (!std::filesystem::exists(file, ec)) {
-    throw InputError(path + ": cannot read scenario: no such file");
+    throw glio::InputError(path + ": cannot read scenario: no such file");
   }
   if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(path + ": cannot read scenario: not a regular file");
+    throw glio::InputError(path + ": cannot read scenario: not a regular file");
   }
   std::ifstream in(file, std::ios::binary);
-  if (!in.is_open()) throw InputError(path + ": cannot read scenario: cannot open (permissions?)");
+  if (!in.is_open())
+    throw glio::InputError(path + ": cannot read scenario: cannot open (permissions?)");
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read scenario: read failed");
+  if (in.bad()) throw glio::InputError(path + ": cannot read scenario: read failed");
   return text.str();
 }
 
@@ -166,7 +167,7 @@ void ValidateScenario(const Scenario& s, const KeyOrigins& origins) {
   Append(&errors, Validate(s.faults, s.duration_s));
   Append(&errors, ValidateRun(s));
   if (!errors.empty())
-    throw InputError(Locate(errors.front(), origins, s.source) + ": " + errors.front());
+    throw glio::InputError(Locate(errors.front(), origins, s.source) + ": " + errors.front());
 }
 
 }  // namespace
@@ -183,20 +184,21 @@ Scenario LoadScenarioText(const std::string& yaml_text,
     // on a stray top-level ',' (found by tests/fuzz/fuzz_scenario); two parser steps suffice.
     const int second_line = SecondDocumentLine(yaml_text);
     if (second_line > 0) {
-      throw InputError(source + ":" + std::to_string(second_line) +
-                       ": a scenario is one YAML document, found a second one (a '---' line "
-                       "or text after the first document); merge it into the first or split "
-                       "the file");
+      throw glio::InputError(source + ":" + std::to_string(second_line) +
+                             ": a scenario is one YAML document, found a second one (a '---' line "
+                             "or text after the first document); merge it into the first or split "
+                             "the file");
     }
   } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
+    throw glio::InputError(source + ":" + std::to_string(e.mark.line + 1) +
+                           ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
-    throw InputError(source + ": YAML error: " + e.msg);
+    throw glio::InputError(source + ": YAML error: " + e.msg);
   }
   if (!root.IsNull() && !root.IsMap()) {
-    throw InputError(source + ":" + std::to_string(root.Mark().line + 1) +
-                     ": expected a map of scenario keys (name, seed, world, ...) at the top level");
+    throw glio::InputError(
+        source + ":" + std::to_string(root.Mark().line + 1) +
+        ": expected a map of scenario keys (name, seed, world, ...) at the top level");
   }
 
   Scenario scenario;
@@ -208,7 +210,7 @@ Scenario LoadScenarioText(const std::string& yaml_text,
     VisitFields(scenario, reader);
     reader.Finish();
   } catch (const YAML::Exception& e) {
-    throw InputError(source + ": YAML error: " + e.msg);
+    throw glio::InputError(source + ": YAML error: " + e.msg);
   }
 
   const std::vector<std::string> keys = ScenarioKeys();
@@ -274,7 +276,7 @@ std::vector<std::string> ScenarioKeys() {
 std::uint64_t ParseSeedOption(const std::string& text) {
   std::uint64_t seed = 0;
   const std::string error = ParseUint64(text, &seed);
-  if (!error.empty()) throw InputError("--seed: " + error);
+  if (!error.empty()) throw glio::InputError("--seed: " + error);
   return seed;
 }
 

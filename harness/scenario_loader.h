@@ -1,5 +1,5 @@
 // Loading scenarios: YAML file (or the embedded scenarios/quick.yaml) -> --set overrides ->
-// --seed -> every module's Validate(). Bad input throws InputError with one line naming the
+// --seed -> every module's Validate(). Bad input throws glio::InputError with one line naming the
 // file and line (or the --set/--seed option), the key, and what was expected.
 #pragma once
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "harness/scenario.h"
-#include "harness/scenario_error.h"
 
 namespace harness {
 
@@ -36,7 +36,8 @@ std::string ScenarioSummary(const Scenario& scenario);
 // Every scenario key path ("world.rows", "gnss.outages.N.duration_s", ...).
 std::vector<std::string> ScenarioKeys();
 
-// The value of a --seed option; throws InputError naming --seed if it is not an unsigned integer.
+// The value of a --seed option; throws glio::InputError naming --seed if it is not an unsigned
+// integer.
 std::uint64_t ParseSeedOption(const std::string& text);
 
 // The text of scenarios/quick.yaml, compiled in at build time.

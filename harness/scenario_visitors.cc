@@ -87,15 +87,15 @@ void YamlReadVisitor::CloseFrame() {
     std::map<std::string, int> first_line;
     for (auto it = frame.map.begin(); it != frame.map.end(); ++it) {
       if (!it->first.IsScalar()) {
-        throw InputError(Where(it->first) + ": keys must be plain names, got " +
-                         Describe(it->first));
+        throw glio::InputError(Where(it->first) + ": keys must be plain names, got " +
+                               Describe(it->first));
       }
       const std::string key = it->first.Scalar();
       const std::string path = frame.prefix + key;
       const int line = it->first.Mark().line + 1;
       if (!first_line.emplace(key, line).second) {
-        throw InputError(Where(it->first) + ": duplicate key '" + path + "' (first at line " +
-                         std::to_string(first_line[key]) + ")");
+        throw glio::InputError(Where(it->first) + ": duplicate key '" + path + "' (first at line " +
+                               std::to_string(first_line[key]) + ")");
       }
       if (std::find(frame.known.begin(), frame.known.end(), key) == frame.known.end()) {
         std::vector<std::string> candidates;
@@ -103,7 +103,7 @@ void YamlReadVisitor::CloseFrame() {
         const std::string suggestion = SuggestKey(path, candidates);
         std::string message = Where(it->first) + ": unknown key '" + path + "'";
         if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-        throw InputError(message);
+        throw glio::InputError(message);
       }
     }
   }
@@ -115,7 +115,7 @@ void YamlReadVisitor::Fail(const YAML::Node& node,
                            const std::string& what) {
   const std::string path = Prefix() + name;
   const bool is_range = what.compare(0, 5, "must ") == 0;
-  throw InputError(Where(node) + ": " + path + (is_range ? " " : ": ") + what);
+  throw glio::InputError(Where(node) + ": " + path + (is_range ? " " : ": ") + what);
 }
 
 void YamlReadVisitor::Flag(const char* name, bool* field) {
@@ -175,7 +175,7 @@ SetVisitor::SetVisitor(const std::string& assignment, KeyOrigins* origins)
     : assignment_(assignment), origins_(origins) {
   const std::size_t equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0) {
-    throw InputError("--set " + assignment + ": expected KEY=VALUE, e.g. --set world.rows=4");
+    throw glio::InputError("--set " + assignment + ": expected KEY=VALUE, e.g. --set world.rows=4");
   }
   key_ = assignment.substr(0, equals);
   value_ = assignment.substr(equals + 1);
@@ -198,7 +198,7 @@ bool SetVisitor::Matches(const char* name) {
 void SetVisitor::Check(const std::string& error) const {
   if (error.empty()) return;
   const bool is_range = error.compare(0, 5, "must ") == 0 || error.compare(0, 3, "is ") == 0;
-  throw InputError("--set " + key_ + (is_range ? " " : ": ") + error);
+  throw glio::InputError("--set " + key_ + (is_range ? " " : ": ") + error);
 }
 
 std::vector<SetVisitor::ListItem> SetVisitor::ParseListValue(const std::string& path,
@@ -210,21 +210,22 @@ std::vector<SetVisitor::ListItem> SetVisitor::ParseListValue(const std::string& 
   try {
     node = YAML::Load(value_);
   } catch (const YAML::Exception& e) {
-    throw InputError("--set " + key_ + usage + "; got '" + value_ + "' (" + e.msg + ")");
+    throw glio::InputError("--set " + key_ + usage + "; got '" + value_ + "' (" + e.msg + ")");
   }
-  if (!node.IsSequence()) throw InputError("--set " + key_ + usage + "; got '" + value_ + "'");
+  if (!node.IsSequence())
+    throw glio::InputError("--set " + key_ + usage + "; got '" + value_ + "'");
   std::vector<ListItem> items;
   *elements = node.size();
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node element = node[i];
     if (!element.IsMap()) {
-      throw InputError("--set " + key_ + ": element " + std::to_string(i) +
-                       " must be a map of keys ({key: value, ...})");
+      throw glio::InputError("--set " + key_ + ": element " + std::to_string(i) +
+                             " must be a map of keys ({key: value, ...})");
     }
     for (const auto& kv : element) {
       if (!kv.first.IsScalar() || !kv.second.IsScalar()) {
-        throw InputError("--set " + key_ + ": element " + std::to_string(i) +
-                         ": expected key: value with a plain value");
+        throw glio::InputError("--set " + key_ + ": element " + std::to_string(i) +
+                               ": expected key: value with a plain value");
       }
       items.push_back({i, kv.first.Scalar(), kv.second.Scalar()});
     }
@@ -238,18 +239,18 @@ std::size_t SetVisitor::ListIndex(const std::string& path, std::size_t size) con
   const std::string index_text = rest.substr(0, dot);
   std::uint64_t index = 0;
   if (!ParseUint64(index_text, &index).empty()) {
-    throw InputError("--set " + key_ + ": expected a list index (0, 1, ...) after '" + path +
-                     ".', got '" + index_text + "'");
+    throw glio::InputError("--set " + key_ + ": expected a list index (0, 1, ...) after '" + path +
+                           ".', got '" + index_text + "'");
   }
   if (index > size) {
-    throw InputError("--set " + key_ + ": list index " + index_text + " is out of range: " + path +
-                     " has " + std::to_string(size) + " element(s) (indices 0.." +
-                     std::to_string(size) + ", where " + std::to_string(size) +
-                     " appends a new element)");
+    throw glio::InputError("--set " + key_ + ": list index " + index_text +
+                           " is out of range: " + path + " has " + std::to_string(size) +
+                           " element(s) (indices 0.." + std::to_string(size) + ", where " +
+                           std::to_string(size) + " appends a new element)");
   }
   if (dot == std::string::npos) {
-    throw InputError("--set " + key_ + ": name a key of the element, e.g. --set " + key_ +
-                     ".<key>=VALUE");
+    throw glio::InputError("--set " + key_ + ": name a key of the element, e.g. --set " + key_ +
+                           ".<key>=VALUE");
   }
   return static_cast<std::size_t>(index);
 }
@@ -281,7 +282,7 @@ void SetVisitor::Finish(const std::vector<std::string>& all_keys) const {
   }
   std::string message = "--set " + assignment_ + ": unknown key '" + key_ + "'";
   if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-  throw InputError(message);
+  throw glio::InputError(message);
 }
 
 void SetVisitor::Flag(const char* name, bool* field) {

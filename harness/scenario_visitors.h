@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/scenario_scalars.h"
 
 namespace harness {
@@ -212,8 +212,9 @@ class SetVisitor {
       prefix_ = path + "." + std::to_string(item.element) + ".";
       visit((*list)[item.element]);
       if (!applied_) {
-        throw InputError("--set " + assignment_ + ": element " + std::to_string(item.element) +
-                         " has an unknown key '" + item.key + "'");
+        throw glio::InputError("--set " + assignment_ + ": element " +
+                               std::to_string(item.element) + " has an unknown key '" + item.key +
+                               "'");
       }
     }
     key_ = key;
@@ -223,7 +224,7 @@ class SetVisitor {
     (*origins_)[key_] = "--set " + assignment_;
   }
 
-  // Parses value_ as a YAML list of maps (flow style); throws InputError naming the key.
+  // Parses value_ as a YAML list of maps (flow style); throws glio::InputError naming the key.
   std::vector<ListItem> ParseListValue(const std::string& path, std::size_t* elements) const;
   bool Matches(const char* name);
   std::size_t ListIndex(const std::string& path, std::size_t size) const;

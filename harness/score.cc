@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
+#include "common/input_error.h"
 #include "harness/loop.h"
-#include "harness/scenario_error.h"
 #include "harness/scenario_loader.h"
 #include "worlds/generate.h"
 

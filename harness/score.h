@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "harness/metrics.h"
 #include "harness/scenario.h"
+#include "metrics/metrics.h"
 #include "reports/run_folder.h"
 #include "worlds/world.h"
 
@@ -33,7 +33,7 @@ struct FolderContext {
 };
 
 // Reads scenario.yaml and gnss_fixes.csv of a run folder already read into `folder`.
-// Throws InputError / FileFormatError naming the file.
+// Throws glio::InputError / FileFormatError naming the file.
 FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder& folder);
 
 // The scenario's scheduled outages as scored intervals (a 0 s one included: cause "none").

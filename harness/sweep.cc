@@ -19,7 +19,7 @@
 #include <set>
 #include <thread>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 
 extern char** environ;
 
@@ -69,7 +69,7 @@ constexpr std::size_t kMaxFolderNameBytes = 255;
 SweepAxis ParseVary(const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError(fmt::format("--vary '{}': expected key=v1,v2,...", spec));
+    throw glio::InputError(fmt::format("--vary '{}': expected key=v1,v2,...", spec));
   }
   SweepAxis axis;
   axis.key = spec.substr(0, eq);
@@ -77,10 +77,10 @@ SweepAxis ParseVary(const std::string& spec) {
   std::set<std::string> seen;
   for (const std::string& v : axis.values) {
     if (v.empty()) {
-      throw InputError(fmt::format("--vary '{}': empty value in the list", spec));
+      throw glio::InputError(fmt::format("--vary '{}': empty value in the list", spec));
     }
     if (!seen.insert(v).second) {
-      throw InputError(fmt::format("--vary '{}': value '{}' is listed twice", spec, v));
+      throw glio::InputError(fmt::format("--vary '{}': value '{}' is listed twice", spec, v));
     }
   }
   return axis;
@@ -91,11 +91,11 @@ SweepPlan BuildSweepPlan(std::string scenario_path,
                          std::vector<SweepAxis> axes,
                          int num_seeds,
                          std::uint64_t base_seed) {
-  if (num_seeds < 1) throw InputError(fmt::format("--seeds {}: expected >= 1", num_seeds));
+  if (num_seeds < 1) throw glio::InputError(fmt::format("--seeds {}: expected >= 1", num_seeds));
   std::set<std::string> keys;
   for (const SweepAxis& a : axes) {
     if (!keys.insert(a.key).second) {
-      throw InputError(fmt::format("--vary: key '{}' is varied twice", a.key));
+      throw glio::InputError(fmt::format("--vary: key '{}' is varied twice", a.key));
     }
   }
   SweepPlan plan;
@@ -119,13 +119,13 @@ SweepPlan BuildSweepPlan(std::string scenario_path,
       }
       run.name = name + fmt::format("seed-{}", seed);
       if (run.name.size() > kMaxFolderNameBytes) {
-        throw InputError(fmt::format(
+        throw glio::InputError(fmt::format(
             "--vary: the run folder name of one grid point is {} bytes long (at most {}): "
             "use shorter values",
             run.name.size(), kMaxFolderNameBytes));
       }
       if (!names.insert(run.name).second) {
-        throw InputError(fmt::format(
+        throw glio::InputError(fmt::format(
             "--vary: two grid points map to the same run folder '{}': change a value", run.name));
       }
       plan.runs.push_back(std::move(run));

@@ -32,7 +32,7 @@ struct SweepPlan {
   std::vector<std::string> run_args;  // more `glio run` arguments of every run (--external ...)
 };
 
-// Parses "key=v1,v2,..." (throws harness::InputError naming the --vary spec).
+// Parses "key=v1,v2,..." (throws glio::InputError naming the --vary spec).
 SweepAxis ParseVary(const std::string& spec);
 
 // The runs of the product of `axes` and seeds base_seed, base_seed + 1, ... (num_seeds of them).

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "reports/tum_io.h"
 
 namespace harness {
@@ -18,16 +18,16 @@ using Json = nlohmann::json;
 
 namespace {
 
-// The value of `key` in `j` as T, or an InputError naming the file and the key.
+// The value of `key` in `j` as T, or an glio::InputError naming the file and the key.
 template <typename T>
 T Get(const Json& j, const char* key, const std::string& file) {
   if (!j.is_object() || !j.contains(key)) {
-    throw InputError(fmt::format("{}: missing key '{}'", file, key));
+    throw glio::InputError(fmt::format("{}: missing key '{}'", file, key));
   }
   try {
     return j.at(key).get<T>();
   } catch (const Json::exception&) {
-    throw InputError(fmt::format("{}: key '{}' has the wrong type", file, key));
+    throw glio::InputError(fmt::format("{}: key '{}' has the wrong type", file, key));
   }
 }
 
@@ -53,13 +53,14 @@ StoredSweep ReadSweepPlanFile(const std::string& out_dir) {
   const std::string file = (fs::path(out_dir) / "sweep.json").string();
   std::ifstream in(file);
   if (!in) {
-    throw InputError(fmt::format("{}: not found (not a sweep folder written by glio sweep)", file));
+    throw glio::InputError(
+        fmt::format("{}: not found (not a sweep folder written by glio sweep)", file));
   }
   const Json j = Json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw InputError(fmt::format("{}: not valid JSON", file));
+  if (j.is_discarded()) throw glio::InputError(fmt::format("{}: not valid JSON", file));
   const std::string schema = Get<std::string>(j, "schema", file);
   if (schema != kSweepPlanSchema) {
-    throw InputError(
+    throw glio::InputError(
         fmt::format("{}: schema '{}' (expected '{}')", file, schema, kSweepPlanSchema));
   }
   std::vector<SweepAxis> axes;
@@ -68,7 +69,7 @@ StoredSweep ReadSweepPlanFile(const std::string& out_dir) {
     axis.key = Get<std::string>(a, "key", file + " axes");
     axis.values = Get<std::vector<std::string>>(a, "values", file + " axes");
     if (axis.values.empty())
-      throw InputError(fmt::format("{}: axis '{}' has no values", file, axis.key));
+      throw glio::InputError(fmt::format("{}: axis '{}' has no values", file, axis.key));
     axes.push_back(std::move(axis));
   }
   const int num_seeds = Get<int>(j, "num_seeds", file);
@@ -81,8 +82,8 @@ StoredSweep ReadSweepPlanFile(const std::string& out_dir) {
     if (j.contains("run_args")) {  // sweeps before --external have none
       stored.plan.run_args = Get<std::vector<std::string>>(j, "run_args", file);
     }
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
+  } catch (const glio::InputError& e) {
+    throw glio::InputError(file + ": " + e.what());
   }
   return stored;
 }
@@ -96,9 +97,9 @@ std::string FormatManifest(const SweepPlan& plan, const std::string& runs_root, 
     text += fmt::format("{}\truns/{}", i, run.name);
     for (const std::string& a : args) {
       if (a.find_first_of("\t\n\r") != std::string::npos) {
-        throw InputError(
+        throw glio::InputError(
             fmt::format("--backend slurm: argument '{}' of run {} holds a tab or a newline",
-                        OneLine(a), run.name));
+                        glio::OneLine(a), run.name));
       }
       text += "\t" + a;
     }

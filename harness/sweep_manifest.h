@@ -24,13 +24,13 @@ struct StoredSweep {
   std::string title;
 };
 
-// Reads <out_dir>/sweep.json back into the plan it was written from; throws InputError naming the
-// file and key when it is missing or malformed.
+// Reads <out_dir>/sweep.json back into the plan it was written from; throws glio::InputError naming
+// the file and key when it is missing or malformed.
 StoredSweep ReadSweepPlanFile(const std::string& out_dir);
 
 // The text of manifest.tsv for every run of the plan; `runs_root` is the folder the runs' --out
-// paths start with, `threads` their --threads. Throws InputError when an argument holds a tab or
-// a newline (it would not survive the tab-separated line).
+// paths start with, `threads` their --threads. Throws glio::InputError when an argument holds a tab
+// or a newline (it would not survive the tab-separated line).
 std::string FormatManifest(const SweepPlan& plan, const std::string& runs_root, int threads);
 
 // Slurm's --array list of sorted, distinct indices: consecutive ones as ranges ("0-3,5,7-9").

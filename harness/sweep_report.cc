@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "harness/metrics_stats.h"
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/sweep_manifest.h"
+#include "metrics/metrics_stats.h"
 #include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/report_json.h"
@@ -140,8 +140,9 @@ CollectOutcome CollectSweep(const std::string& out_dir) {
     const std::string file = (dir / "report.json").string();
     const reports::RunReport report = reports::ReadRunReport(file);
     if (report.seed != run.seed) {
-      throw InputError(file + ": seed " + std::to_string(report.seed) +
-                       ", but the sweep plans seed " + std::to_string(run.seed) + " for this run");
+      throw glio::InputError(file + ": seed " + std::to_string(report.seed) +
+                             ", but the sweep plans seed " + std::to_string(run.seed) +
+                             " for this run");
     }
   }
   outcome.summary = WriteSweepReport(stored.plan, out_dir, stored.title);

@@ -35,7 +35,7 @@ struct CollectOutcome {
 
 // Aggregates a sweep folder whose runs were produced elsewhere (another cluster, copied back):
 // the plan from its sweep.json, the checks of a local sweep (a run counts only with a complete
-// report.json), plus each report's seed against the plan's. Throws InputError naming the file
+// report.json), plus each report's seed against the plan's. Throws glio::InputError naming the file
 // when sweep.json is missing or malformed or a report belongs to another run.
 CollectOutcome CollectSweep(const std::string& out_dir);
 

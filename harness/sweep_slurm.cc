@@ -15,7 +15,7 @@
 #include <system_error>
 #include <thread>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/subprocess.h"
 #include "harness/sweep_manifest.h"
 #include "reports/tum_io.h"
@@ -32,7 +32,7 @@ std::string FirstLine(const CommandResult& r) {
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    if (!line.empty()) return OneLine(line, 300);
+    if (!line.empty()) return glio::OneLine(line, 300);
   }
   return fmt::format("exit {}", r.exit_code);
 }
@@ -41,7 +41,7 @@ std::string FirstLine(const CommandResult& r) {
 void CheckSlurmCommands() {
   for (const char* exe : {"sbatch", "squeue"}) {
     if (FindOnPath(exe).empty()) {
-      throw InputError(fmt::format(
+      throw glio::InputError(fmt::format(
           "--backend slurm: '{}' is not on PATH (no Slurm on this machine? use --backend local)",
           exe));
     }
@@ -66,7 +66,7 @@ void RefuseActiveJob(const fs::path& jobs_file) {
   if (job.empty()) return;
   const CommandResult r = RunCommand({"squeue", "-h", "-r", "-j", job, "-o", "%i"});
   if (r.exit_code == 0 && r.out.find_first_not_of(" \n") != std::string::npos) {
-    throw InputError(
+    throw glio::InputError(
         fmt::format("--backend slurm: Slurm job {} of this sweep folder is still queued or running "
                     "(wait for it, or scancel {})",
                     job, job));
@@ -93,13 +93,14 @@ std::string Submit(const std::string& script, bool check_first) {
   if (check_first) {
     const CommandResult test = RunCommand({"sbatch", "--test-only", script});
     if (test.exit_code != 0) {
-      throw InputError(fmt::format("--backend slurm: sbatch rejects the job: {}", FirstLine(test)));
+      throw glio::InputError(
+          fmt::format("--backend slurm: sbatch rejects the job: {}", FirstLine(test)));
     }
   }
   const CommandResult r = RunCommand({"sbatch", "--parsable", script});
   const std::string job = r.out.substr(0, r.out.find_first_of(";\n"));
   if (r.exit_code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos) {
-    throw InputError(fmt::format("--backend slurm: sbatch failed: {}", FirstLine(r)), 1);
+    throw glio::InputError(fmt::format("--backend slurm: sbatch failed: {}", FirstLine(r)), 1);
   }
   return job;
 }
@@ -129,10 +130,11 @@ void WaitForJob(const std::string& job,
       // A purged job is "Invalid job id"; anything else may be a passing controller hiccup.
       if (r.err.find("Invalid job id") != std::string::npos) return;
       if (++failures >= 30) {
-        throw InputError(fmt::format("squeue keeps failing ({}); job {} may still run: rerun the "
-                                     "sweep later to resume",
-                                     FirstLine(r), job),
-                         1);
+        throw glio::InputError(
+            fmt::format("squeue keeps failing ({}); job {} may still run: rerun the "
+                        "sweep later to resume",
+                        FirstLine(r), job),
+            1);
       }
     } else {
       failures = 0;
@@ -224,7 +226,7 @@ void CheckFolderWritable(const std::string& dir) {
   std::FILE* f = std::fopen(probe.c_str(), "w");
   if (f == nullptr || std::fclose(f) != 0) {
     const std::string why = std::error_code(errno, std::generic_category()).message();
-    throw InputError(fmt::format("sweep folder {}: not writable ({})", dir, why));
+    throw glio::InputError(fmt::format("sweep folder {}: not writable ({})", dir, why));
   }
   std::error_code ec;
   fs::remove(probe, ec);

@@ -34,7 +34,8 @@ struct SlurmEvents {
   std::function<void(const std::string& line)> message;
 };
 
-// Exit 2 (InputError) unless a file can be created in `dir`: the runs and glio both write there.
+// Exit 2 (glio::InputError) unless a file can be created in `dir`: the runs and glio both write
+// there.
 void CheckFolderWritable(const std::string& dir);
 
 // The batch script of one submission: an array over `indices` (of plan.runs, as in
@@ -55,9 +56,9 @@ std::map<int, std::string> ParseTaskStates(const std::string& text);
 bool RetryableState(const std::string& state);
 
 // Submits the incomplete runs of `plan` as one job array, follows it to its end, resubmits
-// failed tasks up to slurm.retries times. Throws InputError (exit 2) naming the problem when Slurm
-// is missing, the folder is not writable, sbatch rejects the job (unknown partition, bad --time),
-// or a job of an earlier submission of this folder is still queued or running.
+// failed tasks up to slurm.retries times. Throws glio::InputError (exit 2) naming the problem when
+// Slurm is missing, the folder is not writable, sbatch rejects the job (unknown partition, bad
+// --time), or a job of an earlier submission of this folder is still queued or running.
 SweepOutcome RunSlurmSweep(const SweepPlan& plan,
                            const std::string& title,
                            const SweepOptions& options,

@@ -1,5 +1,5 @@
 // Run metrics: evo-exact trajectory errors plus the orchard scores of one fusion mode.
-#include "harness/metrics.h"
+#include "metrics/metrics.h"
 
 #include <fmt/format.h>
 

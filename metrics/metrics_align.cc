@@ -1,6 +1,6 @@
 // Umeyama alignment, following evo's umeyama_alignment step by step; position + yaw alignment;
 // the condition of both.
-#include "harness/metrics_align.h"
+#include "metrics/metrics_align.h"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // Association by nearest time stamp (evo core/sync.py: matching_time_indices with np.argmin).
-#include "harness/metrics_associate.h"
+#include "metrics/metrics_associate.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Absolute trajectory error on associated, aligned pairs.
-#include "harness/metrics_ate.h"
+#include "metrics/metrics_ate.h"
 
 #include <cmath>
 

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "harness/metrics_stats.h"
+#include "metrics/metrics_stats.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 

@@ -1,5 +1,5 @@
 // KITTI devkit segment errors.
-#include "harness/metrics_kitti.h"
+#include "metrics/metrics_kitti.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
 // GNSS outage detection and recovery scoring, drift, GNSS counts and timing.
-#include "harness/metrics_outages.h"
+#include "metrics/metrics_outages.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "harness/metrics_stats.h"
+#include "metrics/metrics_stats.h"
 
 namespace harness {
 

@@ -1,11 +1,11 @@
 // Lane membership, row-switch events and cross-track error.
-#include "harness/metrics_rows.h"
+#include "metrics/metrics_rows.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "harness/metrics_stats.h"
+#include "metrics/metrics_stats.h"
 
 namespace harness {
 

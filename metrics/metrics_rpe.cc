@@ -1,11 +1,11 @@
 // Relative pose error on associated, aligned pairs.
-#include "harness/metrics_rpe.h"
+#include "metrics/metrics_rpe.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/units.h"
-#include "harness/metrics_ate.h"
+#include "metrics/metrics_ate.h"
 
 using glio::units::kPi;
 

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "harness/metrics_stats.h"
+#include "metrics/metrics_stats.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 

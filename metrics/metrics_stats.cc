@@ -1,5 +1,5 @@
 // Summary statistics (evo's get_all_statistics: numpy mean/median/std with ddof = 0).
-#include "harness/metrics_stats.h"
+#include "metrics/metrics_stats.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "harness/metrics_align.h"
+#include "metrics/metrics_align.h"
 
 namespace harness {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "worlds/rng.h"
 
 namespace {

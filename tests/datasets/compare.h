@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 
 namespace glio_test {
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "harness/dataset.h"
-#include "harness/dataset_point_time.h"
+#include "datasets/dataset.h"
+#include "datasets/dataset_point_time.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

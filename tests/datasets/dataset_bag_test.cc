@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

@@ -2,7 +2,7 @@
 // (far beyond any sensor's range, non-finite, a non-rotation, a latitude of 95 deg) is dropped
 // and counted or rejects the dataset naming file, line and field; times.txt lines are data, not
 // headers; a FIFO in place of a scan file is refused instead of blocking.
-#include "harness/dataset_checks.h"
+#include "datasets/dataset_checks.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

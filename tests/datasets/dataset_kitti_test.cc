@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "harness/dataset.h"
-#include "harness/dataset_mcap_file.h"
+#include "datasets/dataset.h"
+#include "datasets/dataset_mcap_file.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

@@ -10,8 +10,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "harness/dataset.h"
-#include "harness/dataset_mcap_records.h"
+#include "datasets/dataset.h"
+#include "datasets/dataset_mcap_records.h"
 #include "tests/datasets/compare.h"
 #include "tests/datasets/synthetic_log.h"
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "worlds/rng.h"
 
 namespace glio_test {
@@ -36,7 +36,8 @@ inline harness::SensorLog SyntheticLog(double duration_s, int points_per_scan, s
   for (int i = 0; i * 0.005 < duration_s; ++i) {
     fusion::ImuSample s;
     s.t_s = harness::QuantizeStamp(i * 0.005);
-    s.accel_mps2 = Eigen::Vector3d(rng.Normal(0, 0.1), rng.Normal(0, 0.1), 9.81 + rng.Normal(0, 0.1));
+    s.accel_mps2 =
+        Eigen::Vector3d(rng.Normal(0, 0.1), rng.Normal(0, 0.1), 9.81 + rng.Normal(0, 0.1));
     s.gyro_radps = Eigen::Vector3d(rng.Normal(0, 0.01), rng.Normal(0, 0.01), rng.Normal(0, 0.01));
     log.messages.push_back(s);
   }

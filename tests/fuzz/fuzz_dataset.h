@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "tests/fuzz/fuzz_common.h"
 
 namespace glio_fuzz {

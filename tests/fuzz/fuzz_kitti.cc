@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/dataset.h"
+#include "datasets/dataset.h"
 #include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // libFuzzer target: the scenario loader with --set overrides. Input: YAML text, then '\0' and
-// up to eight '\n'-separated "key=value" overrides. Properties: bad input is one InputError
+// up to eight '\n'-separated "key=value" overrides. Properties: bad input is one glio::InputError
 // (exit 2) whose one-line form has no newline; a scenario that loads prints as YAML that loads
 // back to the same YAML.
 #include <cstdint>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/scenario_loader.h"
 #include "tests/fuzz/fuzz_common.h"
 
@@ -24,16 +24,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   harness::Scenario scenario;
   try {
     scenario = harness::LoadScenarioText(parts[0], "fuzz.yaml", "fuzz", sets, std::nullopt);
-  } catch (const harness::InputError& e) {
+  } catch (const glio::InputError& e) {
     GLIO_FUZZ_CHECK(e.exit_code() == 2);
-    GLIO_FUZZ_CHECK(harness::OneLine(e.what()).find('\n') == std::string::npos);
+    GLIO_FUZZ_CHECK(glio::OneLine(e.what()).find('\n') == std::string::npos);
     return 0;
   }
   const std::string printed = harness::ScenarioToYaml(scenario);
   harness::Scenario again;
   try {
     again = harness::LoadScenarioText(printed, "printed.yaml", "x", {}, std::nullopt);
-  } catch (const harness::InputError& e) {
+  } catch (const glio::InputError& e) {
     std::fprintf(stderr, "printed scenario does not load: %s\n%s\n", e.what(), printed.c_str());
     GLIO_FUZZ_CHECK(false);
   }

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "harness/loop.h"
-#include "harness/metrics.h"
 #include "harness/run.h"
 #include "harness/scenario_loader.h"
+#include "metrics/metrics.h"
 
 namespace harness {
 namespace {

@@ -11,14 +11,14 @@
 
 namespace {
 
-using harness::InputError;
+using glio::InputError;
 using harness::LoadScenario;
 using harness::LoadScenarioText;
 
 std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
   try {
     LoadScenarioText(yaml, "t.yaml", "t", sets, std::nullopt);
-  } catch (const InputError& e) {
+  } catch (const glio::InputError& e) {
     EXPECT_EQ(e.exit_code(), 2);
     return e.what();
   }

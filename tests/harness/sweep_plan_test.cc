@@ -6,7 +6,7 @@
 #include <set>
 #include <string>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/sweep.h"
 
 namespace harness {
@@ -38,11 +38,11 @@ TEST(SweepPlan, CollidingGridPointsAreRejectedBeforeAnyRun) {
   // folder. The plan refuses it instead of letting two runs share a folder.
   SweepAxis a{"a", {"x__b=1", "x"}};
   SweepAxis b{"b", {"1", "1__b=1"}};
-  EXPECT_THROW(BuildSweepPlan("", {}, {a, b}, 1, 1), InputError);
+  EXPECT_THROW(BuildSweepPlan("", {}, {a, b}, 1, 1), glio::InputError);
 }
 
 TEST(SweepPlan, OverlongFolderNameIsRejected) {
-  EXPECT_THROW(Plan("world.rows=" + std::string(300, '1')), InputError);
+  EXPECT_THROW(Plan("world.rows=" + std::string(300, '1')), glio::InputError);
 }
 
 }  // namespace

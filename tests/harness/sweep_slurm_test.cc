@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "harness/scenario_error.h"
+#include "common/input_error.h"
 #include "harness/sweep_manifest.h"
 
 namespace harness {
@@ -48,14 +48,14 @@ TEST(SweepPlanFile, RoundTripGivesTheSameRuns) {
 
 TEST(SweepPlanFile, MissingOrMalformedNamesTheFile) {
   const fs::path dir = Scratch("sweep_plan_file_bad");
-  EXPECT_THROW(ReadSweepPlanFile(dir.string()), InputError);
+  EXPECT_THROW(ReadSweepPlanFile(dir.string()), glio::InputError);
   for (const std::string text :
        {"{", "[]", R"({"schema":"glio.sweep/1"})", R"({"schema":"other/1","axes":[]})"}) {
     std::ofstream(dir / "sweep.json") << text;
     try {
       ReadSweepPlanFile(dir.string());
       ADD_FAILURE() << "accepted " << text;
-    } catch (const InputError& e) {
+    } catch (const glio::InputError& e) {
       EXPECT_NE(std::string(e.what()).find("sweep.json"), std::string::npos) << e.what();
     }
   }
@@ -83,7 +83,7 @@ TEST(SweepManifest, OneLinePerRunWithTheExactRunArguments) {
 
 TEST(SweepManifest, ATabInAnArgumentIsRejected) {
   const SweepPlan plan = BuildSweepPlan("", {"world.name=a\tb"}, {ParseVary("seed=1")}, 1, 1);
-  EXPECT_THROW(FormatManifest(plan, "/x", 1), InputError);
+  EXPECT_THROW(FormatManifest(plan, "/x", 1), glio::InputError);
 }
 
 TEST(SlurmArray, ConsecutiveIndicesBecomeRanges) {

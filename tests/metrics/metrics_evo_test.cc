@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/units.h"
-#include "harness/metrics.h"
+#include "metrics/metrics.h"
 #include "worlds/rng.h"
 
 using glio::units::kPi;

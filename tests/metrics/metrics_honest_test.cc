@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "common/units.h"
-#include "harness/metrics.h"
+#include "metrics/metrics.h"
 
 using glio::units::kDegToRad;
 using glio::units::kPi;

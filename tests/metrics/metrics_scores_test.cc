@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "harness/metrics.h"
+#include "metrics/metrics.h"
 
 namespace harness {
 namespace {

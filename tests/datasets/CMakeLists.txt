@@ -1,0 +1,1 @@
+glio_module_tests(datasets LIBS glio_datasets)

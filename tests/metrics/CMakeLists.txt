@@ -1,0 +1,1 @@
+glio_module_tests(metrics LIBS glio_metrics)
