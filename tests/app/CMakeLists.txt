@@ -7,3 +7,7 @@ foreach(src ${app_tests})
     add_dependencies(app_${stem} glio)
   endif()
 endforeach()
+
+# Every tracked C++ file is formatted as .clang-format says (STYLE.md).
+add_test(NAME app_clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+set_tests_properties(app_clang_format PROPERTIES LABELS unit)

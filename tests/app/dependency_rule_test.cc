@@ -1,8 +1,10 @@
-// Checks the dependency rule of DESIGN.md on the sources: fusion/ and worlds/ include no
-// simulator, rendering, I/O-format or CLI library, and none of the modules above them
-// (fusion/ not even worlds/).
+// Checks the dependency rule of DESIGN.md on the sources: every module includes only the modules
+// below it; fusion/ and worlds/ include no simulator, rendering, I/O-format or CLI library (fusion/
+// not even worlds/); the outside libraries of one module (MuJoCo, the ROS formats, CLI11) stay
+// in it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -54,6 +56,34 @@ const std::vector<std::string> kExternal = {
     "json",   "CLI/",   "rosbag", "ros/",     "sensor_msgs", "spdlog",  "fmt/",      "png.h",
     "stb/",   "boost/", "app/",   "harness/", "sim/",        "reports/"};
 
+// The project's modules, bottom to top (DESIGN.md): each may include only the modules listed as
+// below it. fusion/'s message types (types.h, extrinsics.h: the header-only glio_fusion_types)
+// are open to the simulator and the data modules; the core itself only to harness/ and app/.
+const std::vector<std::string> kModules = {"common",  "fusion",   "worlds",  "sim", "reports",
+                                           "metrics", "datasets", "harness", "app"};
+const std::vector<std::pair<std::string, std::vector<std::string>>> kAllowed = {
+    {"common", {}},
+    {"fusion", {"common/"}},
+    {"worlds", {"common/"}},
+    {"sim", {"common/", "worlds/", "fusion/types.h", "fusion/extrinsics.h"}},
+    {"reports", {"common/", "worlds/"}},
+    {"metrics", {"common/", "worlds/", "reports/", "fusion/types.h", "fusion/extrinsics.h"}},
+    {"datasets", {"common/", "reports/", "fusion/types.h", "fusion/extrinsics.h"}},
+    {"harness", {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "datasets/"}},
+    {"app",
+     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "datasets/", "harness/"}},
+};
+
+// Outside libraries that belong to one module: the simulator's physics and rendering, the ROS
+// formats of the datasets, the CLI of app.
+const std::vector<std::pair<std::string, std::vector<std::string>>> kOwnedExternals = {
+    {"sim", {"mujoco/", "embree3/", "GL/", "EGL/"}},
+    {"datasets",
+     {"rosbag/", "ros/", "sensor_msgs/", "nav_msgs/", "geometry_msgs/", "tf2_msgs/", "std_msgs/",
+      "lz4frame.h", "zstd.h"}},
+    {"app", {"CLI/"}},
+};
+
 TEST(DependencyRule, FusionIncludesOnlyMathAndItself) {
   std::vector<std::string> forbidden = kExternal;
   forbidden.push_back("worlds/");
@@ -64,6 +94,64 @@ TEST(DependencyRule, WorldsIsPureGeometry) {
   std::vector<std::string> forbidden = kExternal;
   forbidden.push_back("fusion/");
   ExpectNoForbiddenIncludes("worlds", forbidden);
+}
+
+// Whether `target` (an #include path) is one of the project's headers, and of which module.
+std::string ModuleOf(const std::string& target) {
+  for (const std::string& m : kModules) {
+    if (target.compare(0, m.size() + 1, m + "/") == 0) return m;
+  }
+  return "";
+}
+
+TEST(DependencyRule, EveryModuleIncludesOnlyTheModulesBelowIt) {
+  for (const auto& [module, allowed] : kAllowed) {
+    const std::filesystem::path dir = std::filesystem::path(GLIO_SOURCE_DIR) / module;
+    ASSERT_TRUE(std::filesystem::is_directory(dir)) << module << "/ is missing";
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext != ".h" && ext != ".cc") continue;
+      for (const auto& [line, target] : Includes(entry.path())) {
+        const std::string other = ModuleOf(target);
+        if (other.empty() || other == module) continue;
+        bool ok = false;
+        for (const std::string& prefix : allowed) {
+          ok = ok || target.compare(0, prefix.size(), prefix) == 0;
+        }
+        EXPECT_TRUE(ok) << entry.path().lexically_relative(GLIO_SOURCE_DIR).string() << ":" << line
+                        << " includes \"" << target << "\": " << module
+                        << "/ may include only the modules below it (DESIGN.md, dependency rule)";
+      }
+    }
+  }
+}
+
+TEST(DependencyRule, OutsideLibrariesStayInTheirModule) {
+  for (const std::string& module : kModules) {
+    std::vector<std::string> forbidden;
+    for (const auto& [owner, prefixes] : kOwnedExternals) {
+      if (owner != module) forbidden.insert(forbidden.end(), prefixes.begin(), prefixes.end());
+    }
+    ExpectNoForbiddenIncludes(module, forbidden);
+  }
+}
+
+// The rule is only as good as its module list: every top-level folder with C++ sources outside
+// tests/ and the build trees must be in it.
+TEST(DependencyRule, CoversEveryModule) {
+  for (const auto& entry : std::filesystem::directory_iterator(GLIO_SOURCE_DIR)) {
+    if (!entry.is_directory()) continue;
+    const std::string name = entry.path().filename().string();
+    if (name == "tests" || name.rfind("build", 0) == 0 || name[0] == '.') continue;
+    bool has_sources = false;
+    for (const auto& f : std::filesystem::directory_iterator(entry.path())) {
+      const std::string ext = f.path().extension().string();
+      has_sources = has_sources || ext == ".h" || ext == ".cc";
+    }
+    if (!has_sources) continue;
+    EXPECT_NE(std::find(kModules.begin(), kModules.end(), name), kModules.end())
+        << name << "/ has C++ sources but no place in the dependency rule's module list";
+  }
 }
 
 }  // namespace
