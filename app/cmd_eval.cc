@@ -55,7 +55,8 @@ std::string EvoCommands(const EvalArgs& args, const harness::MetricsOptions& opt
       common, flag, rpe);
 }
 
-void RunEval(const EvalArgs& args) {
+// The metric options of the command line; bad values are bad input.
+harness::MetricsOptions ParseOptions(const EvalArgs& args) {
   harness::MetricsOptions options;
   if (!harness::ParseAlignMode(args.align, &options.align)) {
     throw ExitError(
@@ -80,7 +81,16 @@ void RunEval(const EvalArgs& args) {
   }
   options.rpe_delta = args.rpe_delta;
   options.max_time_diff_s = args.max_diff_s;
+  return options;
+}
 
+struct Evaluation {
+  std::size_t gt_poses = 0;
+  std::size_t est_poses = 0;
+  harness::TrajectoryMetrics metrics;
+};
+
+Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options) {
   // Inputs: malformed files are bad input (exit 2, file:line).
   reports::Trajectory gt, est;
   try {
@@ -92,7 +102,10 @@ void RunEval(const EvalArgs& args) {
   if (gt.empty()) throw ExitError(2, fmt::format("{}: no poses", args.gt_path));
   if (est.empty()) throw ExitError(2, fmt::format("{}: no poses", args.est_path));
 
-  harness::TrajectoryMetrics m;
+  Evaluation evaluation;
+  evaluation.gt_poses = gt.size();
+  evaluation.est_poses = est.size();
+  harness::TrajectoryMetrics& m = evaluation.metrics;
   try {
     m = harness::EvaluateTrajectories(gt, est, options);
   } catch (const harness::AlignmentError& e) {
@@ -108,11 +121,17 @@ void RunEval(const EvalArgs& args) {
                                      args.gt_path, args.est_path, v));
     }
   }
+  return evaluation;
+}
 
-  // Table: the aligned figures, and the anchored ones beside them when an alignment was asked.
+// Table: the aligned figures, and the anchored ones beside them when an alignment was asked.
+std::string FormatTable(const EvalArgs& args,
+                        const harness::MetricsOptions& options,
+                        const Evaluation& evaluation) {
+  const harness::TrajectoryMetrics& m = evaluation.metrics;
   std::string out =
       fmt::format("glio eval: {} poses of {} matched {} of {} (max dt {} s), alignment {}",
-                  est.size(), args.est_path, m.association.size(), gt.size(),
+                  evaluation.est_poses, args.est_path, m.association.size(), evaluation.gt_poses,
                   options.max_time_diff_s, harness::ToString(options.align));
   if (options.align == harness::AlignMode::kSim3)
     out += fmt::format(" (scale {:.6f})", m.alignment.scale);
@@ -142,28 +161,37 @@ void RunEval(const EvalArgs& args) {
   }
   if (m.condition.ill_conditioned) out += "warning: " + m.condition.warning + "\n";
   out += EvoCommands(args, options);
-  std::fputs(out.c_str(), stdout);
+  return out;
+}
 
+void WriteJson(const EvalArgs& args,
+               const harness::MetricsOptions& options,
+               const harness::TrajectoryMetrics& m) {
   // JSON: the same ate/rpe/kitti block as report.json, at the top level.
-  if (!args.json_path.empty()) {
-    nlohmann::ordered_json j;
-    j["schema"] = reports::kReportSchema;
-    j["gt"] = args.gt_path;
-    j["est"] = args.est_path;
-    j["align"] = harness::ToString(options.align);
-    j["scale"] = m.alignment.scale;
-    j["matched_poses"] = m.association.size();
-    j["ate"] = reports::ToJson(m.ate);
-    j["ate_anchored"] = reports::ToJson(m.ate_anchored);
-    j["alignment"] = reports::ToJson(harness::ToAlignmentBlock(m.condition));
-    j["rpe"] = reports::ToJson(m.rpe);
-    j["kitti"] = reports::ToJson(m.kitti);
-    try {
-      reports::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
-    } catch (const std::runtime_error& e) {
-      throw ExitError(1, e.what());
-    }
+  nlohmann::ordered_json j;
+  j["schema"] = reports::kReportSchema;
+  j["gt"] = args.gt_path;
+  j["est"] = args.est_path;
+  j["align"] = harness::ToString(options.align);
+  j["scale"] = m.alignment.scale;
+  j["matched_poses"] = m.association.size();
+  j["ate"] = reports::ToJson(m.ate);
+  j["ate_anchored"] = reports::ToJson(m.ate_anchored);
+  j["alignment"] = reports::ToJson(harness::ToAlignmentBlock(m.condition));
+  j["rpe"] = reports::ToJson(m.rpe);
+  j["kitti"] = reports::ToJson(m.kitti);
+  try {
+    reports::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
+  } catch (const std::runtime_error& e) {
+    throw ExitError(1, e.what());
   }
+}
+
+void RunEval(const EvalArgs& args) {
+  const harness::MetricsOptions options = ParseOptions(args);
+  const Evaluation evaluation = Evaluate(args, options);
+  std::fputs(FormatTable(args, options, evaluation).c_str(), stdout);
+  if (!args.json_path.empty()) WriteJson(args, options, evaluation.metrics);
 }
 
 }  // namespace

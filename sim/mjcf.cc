@@ -114,21 +114,24 @@ std::vector<char> HeightfieldFileBytes(const worlds::Heightfield& terrain) {
   return bytes;
 }
 
-std::string BuildMjcf(const worlds::World& world,
-                      const RobotConfig& robot,
-                      const fusion::Extrinsics& extrinsics,
-                      const std::string& hfield_file) {
-  const RobotGeometry g = ComputeRobotGeometry(robot, extrinsics);
+namespace {
+
+// Wheel names: front left, rear left, front right, rear right.
+const char* const kWheelNames[4] = {"fl", "rl", "fr", "rr"};
+
+// The compiler options, the visual settings, the assets (the terrain heightfield file among
+// them) and the terrain geom.
+void WriteOptionsAndAssets(const worlds::World& world,
+                           const RobotConfig& robot,
+                           const std::string& hfield_file,
+                           std::ostream& x) {
   const worlds::Heightfield& hf = world.terrain;
   const double zmin = hf.MinHeight();
   // MuJoCo needs a positive elevation range even for flat ground; its [0, 1] data then stay 0.
   const double zrange = std::max(hf.MaxHeight() - zmin, 1e-3);
   const double rx = 0.5 * (hf.nx - 1) * hf.resolution_m;
   const double ry = 0.5 * (hf.ny - 1) * hf.resolution_m;
-  const Eigen::Isometry3d T0 = InitialBodyPose(world, robot, extrinsics);
   const double mu = robot.wheel_friction;
-
-  std::ostringstream x;
   x << "<mujoco model=\"glio_orchard\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
     // Implicit-in-velocity integration: the stiff wheel velocity servos (kv) and joint damping
@@ -165,7 +168,9 @@ std::string BuildMjcf(const worlds::World& world,
     << "    <geom name=\"terrain\" type=\"hfield\" hfield=\"" << kTerrainHfield << "\" pos=\""
     << Num(hf.x0_m + rx) << ' ' << Num(hf.y0_m + ry) << ' ' << Num(zmin)
     << "\" material=\"soil\" friction=\"" << Num(mu) << " 0.005 0.0001\"/>\n";
+}
 
+void WriteTrunks(const worlds::World& world, std::ostream& x) {
   // Trunks: static capsules from the foot along the lean axis up to the canopy bottom, grouped
   // into static bodies of one row stretch each (kTrunkChunk_m): the broadphase then prunes
   // whole stretches far from the robot instead of testing every trunk each step.
@@ -185,7 +190,15 @@ std::string BuildMjcf(const worlds::World& world,
     }
     x << "    </body>\n";
   }
+}
 
+void WriteRobot(const worlds::World& world,
+                const RobotConfig& robot,
+                const fusion::Extrinsics& extrinsics,
+                std::ostream& x) {
+  const RobotGeometry g = ComputeRobotGeometry(robot, extrinsics);
+  const Eigen::Isometry3d T0 = InitialBodyPose(world, robot, extrinsics);
+  const double mu = robot.wheel_friction;
   // The robot: free body at the body frame (origin at the LiDAR), mass below it. Collision
   // bits: the wheels touch terrain (bit 1) and trunks (bit 2); the chassis only trunks. The
   // chassis-terrain test costs about a quarter of a step and with 0.1 m ground clearance on
@@ -216,27 +229,29 @@ std::string BuildMjcf(const worlds::World& world,
     << Site(kAntennaSite, extrinsics.T_body_antenna, "1 0 0 1");
   // Wheels: hinge about the body's y axis; the motor (armature) and bearing (damping) add
   // rotor inertia and losses. Front left, rear left, front right, rear right.
-  const char* names[4] = {"fl", "rl", "fr", "rr"};
   const double wx[4] = {0.5 * robot.wheelbase_m, -0.5 * robot.wheelbase_m, 0.5 * robot.wheelbase_m,
                         -0.5 * robot.wheelbase_m};
   const double wy[4] = {0.5 * robot.track_width_m, 0.5 * robot.track_width_m,
                         -0.5 * robot.track_width_m, -0.5 * robot.track_width_m};
   for (int i = 0; i < 4; ++i) {
-    x << "      <body name=\"wheel_" << names[i] << "\" pos=\""
+    x << "      <body name=\"wheel_" << kWheelNames[i] << "\" pos=\""
       << Vec(Eigen::Vector3d(wx[i], wy[i], g.wheel_centre_z_body_m)) << "\">\n"
-      << "        <joint name=\"wheel_" << names[i]
+      << "        <joint name=\"wheel_" << kWheelNames[i]
       << "\" type=\"hinge\" axis=\"0 1 0\" damping=\"0.2\" armature=\"0.05\"/>\n"
-      << "        <geom name=\"tyre_" << names[i] << "\" type=\"cylinder\" size=\""
+      << "        <geom name=\"tyre_" << kWheelNames[i] << "\" type=\"cylinder\" size=\""
       << Num(robot.wheel_radius_m) << ' ' << Num(0.5 * kWheelWidth_m)
       << "\" zaxis=\"0 1 0\" mass=\"" << Num(g.wheel_mass_kg) << "\" material=\"tyre\" friction=\""
       << Num(mu) << " 0.005 0.0001\" condim=\"3\" contype=\"1\" conaffinity=\"3\"/>\n"
       << "      </body>\n";
   }
-  x << "    </body>\n"
-    << "  </worldbody>\n"
-    << "  <actuator>\n";
+  x << "    </body>\n";
+}
+
+// The wheel velocity servos and the IMU's accelerometer and gyro.
+void WriteActuatorsAndSensors(const RobotConfig& robot, std::ostream& x) {
+  x << "  <actuator>\n";
   for (int i = 0; i < 4; ++i) {
-    x << "    <velocity name=\"" << kWheelActuators[i] << "\" joint=\"wheel_" << names[i]
+    x << "    <velocity name=\"" << kWheelActuators[i] << "\" joint=\"wheel_" << kWheelNames[i]
       << "\" kv=\"40\" forcelimited=\"true\" forcerange=\"" << Num(-robot.max_wheel_torque_nm)
       << ' ' << Num(robot.max_wheel_torque_nm) << "\" ctrllimited=\"false\"/>\n";
   }
@@ -246,6 +261,20 @@ std::string BuildMjcf(const worlds::World& world,
     << "    <gyro name=\"" << kGyroSensor << "\" site=\"" << kImuSite << "\"/>\n"
     << "  </sensor>\n"
     << "</mujoco>\n";
+}
+
+}  // namespace
+
+std::string BuildMjcf(const worlds::World& world,
+                      const RobotConfig& robot,
+                      const fusion::Extrinsics& extrinsics,
+                      const std::string& hfield_file) {
+  std::ostringstream x;
+  WriteOptionsAndAssets(world, robot, hfield_file, x);
+  WriteTrunks(world, x);
+  WriteRobot(world, robot, extrinsics, x);
+  x << "  </worldbody>\n";
+  WriteActuatorsAndSensors(robot, x);
   return x.str();
 }
 
