@@ -12,7 +12,7 @@ namespace {
 
 double AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return std::acos(std::min(1.0f, std::abs(a.normalized().dot(b.normalized())))) * 180.0 /
-         testing::kPi;
+         glio::units::kPi;
 }
 
 // One static 16-beam scan of a 6-row orchard from the body pose T, in W = `T_w_scene` * scene.
@@ -77,7 +77,7 @@ TEST(Ground, FlatGroundIsGroundWithUpNormalAndTreesAreNot) {
 TEST(Ground, SlopedGroundGivesItsNormalAndSteepGroundIsNotGround) {
   // The whole scene tilted by 8 deg about W's y axis: ground normal (sin 8, 0, cos 8) in W.
   const Eigen::Isometry3d T_pose = MakePose({0.0, 0.0, 0.7}, 0.0, 0.0, 0.0);
-  const Eigen::Isometry3d tilt = MakePose({0.0, 0.0, 0.0}, 0.0, -8.0 * testing::kPi / 180.0, 0.0);
+  const Eigen::Isometry3d tilt = MakePose({0.0, 0.0, 0.0}, 0.0, -8.0 * glio::units::kPi / 180.0, 0.0);
   const WorldScan s = Scan(Orchard(), T_pose, tilt);
   GroundClassifier ground;
   ground.Estimate(s.points, s.lidar, s.up, 60.0f);
@@ -95,7 +95,7 @@ TEST(Ground, SlopedGroundGivesItsNormalAndSteepGroundIsNotGround) {
   EXPECT_GT(near_found, 0.9 * near_total);
   EXPECT_GT(within_1deg, 0.95 * near_found);
   // 40 deg is beyond max_tilt_deg (30): no point is ground.
-  const Eigen::Isometry3d steep = MakePose({0.0, 0.0, 0.0}, 0.0, -40.0 * testing::kPi / 180.0, 0.0);
+  const Eigen::Isometry3d steep = MakePose({0.0, 0.0, 0.0}, 0.0, -40.0 * glio::units::kPi / 180.0, 0.0);
   const WorldScan t = Scan(Orchard(), T_pose, steep);
   ground.Estimate(t.points, t.lidar, t.up, 60.0f);
   int steep_found = 0;
@@ -135,7 +135,7 @@ TEST(Ground, RegistrationOnGroundRingsIsNotPulledBack) {
                << plain.T_correction.translation().transpose());
   EXPECT_GT(with_ground.ground_correspondences, with_ground.correspondences / 3);
   EXPECT_LT(with_ground.T_correction.translation().norm(), 0.02);
-  EXPECT_LT(Eigen::AngleAxisd(with_ground.T_correction.linear()).angle() * 180.0 / testing::kPi,
+  EXPECT_LT(Eigen::AngleAxisd(with_ground.T_correction.linear()).angle() * 180.0 / glio::units::kPi,
             0.1);
 }
 
