@@ -33,7 +33,7 @@ void Compare(const CompareArgs& args) {
     r.label = dir;
     try {
       r.report = reports::ReadRunReport(report.string());
-    } catch (const reports::FileFormatError& e) {
+    } catch (const glio::InputError& e) {
       throw ExitError(2, fmt::format("glio compare: {}", e.what()));
     }
     runs.push_back(std::move(r));

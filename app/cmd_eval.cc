@@ -86,7 +86,7 @@ void RunEval(const EvalArgs& args) {
   try {
     gt = reports::ReadTum(args.gt_path);
     est = reports::ReadTum(args.est_path);
-  } catch (const reports::FileFormatError& e) {
+  } catch (const glio::InputError& e) {
     throw ExitError(2, e.what());
   }
   if (gt.empty()) throw ExitError(2, fmt::format("{}: no poses", args.gt_path));

@@ -35,7 +35,7 @@ void Render(const RenderArgs& args) {
   reports::RunFolder folder;
   try {
     folder = reports::ReadRunFolder(args.run_dir);
-  } catch (const reports::FileFormatError& e) {
+  } catch (const glio::InputError& e) {
     throw ExitError(2, std::string("glio render: ") + e.what());
   }
   // The orchard underlay comes from the run's own scenario (the world is regenerated from it).

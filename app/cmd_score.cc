@@ -64,8 +64,6 @@ void Score(const ScoreArgs& args) {
   std::vector<std::pair<std::string, std::string>> failed;
   try {
     failed = harness::AddEstimatesToRunFolder(args.run_dir, estimates);
-  } catch (const reports::FileFormatError& e) {
-    throw ExitError(2, fmt::format("glio score: {}", e.what()));
   } catch (const glio::InputError& e) {
     throw ExitError(2, fmt::format("glio score: {}", e.what()));
   }

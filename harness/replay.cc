@@ -173,7 +173,7 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
   if (columns == 8) {
     try {
       return reports::ParseTum(text.str(), path);
-    } catch (const reports::FileFormatError& e) {
+    } catch (const glio::InputError& e) {
       throw DatasetError(fmt::format("--gt {}", e.what()));
     }
   }

@@ -36,19 +36,19 @@ std::vector<std::string> SplitComma(const std::string& line) {
 template <class RowFn>
 void ReadCsv(const std::string& path, const char* header, std::size_t columns, RowFn row) {
   std::ifstream in(path);
-  if (!in) throw FileFormatError(fmt::format("{}: cannot open file", path));
+  if (!in) throw glio::InputError(fmt::format("{}: cannot open file", path));
   std::string line;
   int line_no = 0;
   if (!std::getline(in, line) || (++line_no, line.rfind(header, 0) != 0)) {
-    throw FileFormatError(fmt::format("{}:1: expected the header '{}'", path, header));
+    throw glio::InputError(fmt::format("{}:1: expected the header '{}'", path, header));
   }
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> f = SplitComma(line);
     if (f.size() != columns) {
-      throw FileFormatError(fmt::format("{}:{}: expected {} comma-separated columns, got {}", path,
-                                        line_no, columns, f.size()));
+      throw glio::InputError(fmt::format("{}:{}: expected {} comma-separated columns, got {}", path,
+                                         line_no, columns, f.size()));
     }
     row(f, line_no);
   }
@@ -59,7 +59,7 @@ double Number(const std::string& s, const std::string& path, int line_no, const 
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE) {
-    throw FileFormatError(
+    throw glio::InputError(
         fmt::format("{}:{}: column '{}' must be a number, got '{}'", path, line_no, column, s));
   }
   return v;
@@ -69,7 +69,7 @@ int Integer(const std::string& s, const std::string& path, int line_no, const ch
   const double v = Number(s, path, line_no, column);
   // The range first: casting 1e51 to int is undefined (found by tests/fuzz/fuzz_csv).
   if (!(v == std::floor(v) && std::abs(v) <= std::numeric_limits<int>::max())) {
-    throw FileFormatError(
+    throw glio::InputError(
         fmt::format("{}:{}: column '{}' must be an integer (at most {} in size), got '{}'", path,
                     line_no, column, std::numeric_limits<int>::max(), s));
   }

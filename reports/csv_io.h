@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
+
 namespace reports {
 
 // errors.csv columns: mode,t,trans_err_m,rot_err_deg,lateral_err_m,gnss_state,clear_sats,
@@ -34,7 +36,7 @@ struct GnssPoint {
 
 std::string FormatErrorsCsv(const std::vector<ErrorRow>& rows);
 void WriteErrorsCsv(const std::string& path, const std::vector<ErrorRow>& rows);
-// Throws FileFormatError (reports/tum_io.h) naming file:line on a malformed row.
+// Throws glio::InputError (common/input_error.h) naming file:line on a malformed row.
 std::vector<ErrorRow> ReadErrorsCsv(const std::string& path);
 
 std::string FormatGnssCsv(const std::vector<GnssPoint>& points);

@@ -1,6 +1,7 @@
 // report.json (schema "glio.report/1"): every figure of a run, the same keys for every command
 // that scores (glio run, replay, sweep, eval). Plain structs the harness fills, a writer with a
-// stable key order (atomic: temp file + rename) and a reader, so sweeps can read runs back.
+// stable key order (atomic: temp file + rename) and a reader, so sweeps can read runs back. The
+// keys are declared once, in reports/report_schema.h; writer and reader are derived from it.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "common/input_error.h"
 
 namespace reports {
 
@@ -175,14 +178,15 @@ nlohmann::ordered_json ToJson(const AlignmentBlock& b);
 nlohmann::ordered_json ToJson(const ModeReport& m);
 nlohmann::ordered_json ToJson(const RunReport& r);
 
-// Throws FileFormatError (reports/tum_io.h) with `where` and the key on a missing or mistyped key.
+// Throws glio::InputError (exit code 2) with `where` and the key path on a missing or mistyped
+// key.
 RunReport RunReportFromJson(const nlohmann::ordered_json& j, const std::string& where);
 
 // The JSON text WriteRunReport writes (2-space indent, trailing newline).
 std::string FormatRunReport(const RunReport& report);
 // Writes report.json atomically (temp file + rename): a complete file or none.
 void WriteRunReport(const std::string& path, const RunReport& report);
-// Reads a report.json; throws FileFormatError naming the file on bad JSON or schema.
+// Reads a report.json; throws glio::InputError naming the file on bad JSON or schema.
 RunReport ReadRunReport(const std::string& path);
 
 }  // namespace reports

@@ -33,7 +33,7 @@ std::string EstimateFileName(const std::string& mode, std::size_t mode_count);
 void WriteRunFolder(const std::string& dir, const RunFolder& run, const worlds::World* world);
 
 // Reads the data files of a folder back (report.json, gt.tum, est*.tum, gnss_fixes.csv,
-// errors.csv; scenario.yaml if present). Throws FileFormatError naming the file.
+// errors.csv; scenario.yaml if present). Throws glio::InputError naming the file.
 RunFolder ReadRunFolder(const std::string& dir);
 
 // Redraws trajectory.png, errors.png and index.html from the folder's files (`glio render`).

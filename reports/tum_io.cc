@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace reports {
 
@@ -81,29 +82,29 @@ Trajectory ParseTum(const std::string& text, const std::string& name) {
     const std::vector<std::string> fields = SplitFields(line);
     if (fields.empty() || fields[0][0] == '#') continue;
     if (fields.size() != 8) {
-      throw FileFormatError(fmt::format("{}:{}: expected 8 numbers ({}), got {} field(s)", name,
-                                        line_no, kColumns, fields.size()));
+      throw glio::InputError(fmt::format("{}:{}: expected 8 numbers ({}), got {} field(s)", name,
+                                         line_no, kColumns, fields.size()));
     }
     double v[8];
     for (int k = 0; k < 8; ++k) {
       if (!ParseDouble(fields[static_cast<std::size_t>(k)], &v[k])) {
-        throw FileFormatError(fmt::format("{}:{}: column {} must be a finite number, got '{}'",
-                                          name, line_no, k + 1,
-                                          fields[static_cast<std::size_t>(k)]));
+        throw glio::InputError(fmt::format("{}:{}: column {} must be a finite number, got '{}'",
+                                           name, line_no, k + 1,
+                                           fields[static_cast<std::size_t>(k)]));
       }
     }
     // A coordinate beyond any Earth-bound trajectory (ECEF |p| is about 6.4e6 m) is not a pose:
     // 1e308 is finite, but its squares overflow every metric to inf/NaN.
     for (int k = 1; k < 4; ++k) {
       if (std::abs(v[k]) > kMaxTumCoordinate_m) {
-        throw FileFormatError(fmt::format("{}:{}: column {} ({}) must be within +-{:g} m, got {:g}",
-                                          name, line_no, k + 1, "xyz"[k - 1], kMaxTumCoordinate_m,
-                                          v[k]));
+        throw glio::InputError(
+            fmt::format("{}:{}: column {} ({}) must be within +-{:g} m, got {:g}", name, line_no,
+                        k + 1, "xyz"[k - 1], kMaxTumCoordinate_m, v[k]));
       }
     }
     if (std::abs(v[0]) > kMaxTumStamp_s) {
-      throw FileFormatError(fmt::format("{}:{}: column 1 (t) must be within +-{:g} s, got {:g}",
-                                        name, line_no, kMaxTumStamp_s, v[0]));
+      throw glio::InputError(fmt::format("{}:{}: column 1 (t) must be within +-{:g} s, got {:g}",
+                                         name, line_no, kMaxTumStamp_s, v[0]));
     }
     // Stored as x y z w in the file; Eigen's constructor takes w first.
     // Scaled by its largest component before it is normalised: the norm of (9e297, 50, 0, 0)
@@ -111,7 +112,7 @@ Trajectory ParseTum(const std::string& text, const std::string& name) {
     const Eigen::Vector4d xyzw(v[4], v[5], v[6], v[7]);
     const double scale = xyzw.cwiseAbs().maxCoeff();
     if (!(scale > 1e-12)) {
-      throw FileFormatError(
+      throw glio::InputError(
           fmt::format("{}:{}: quaternion (qx qy qz qw) must be non-zero", name, line_no));
     }
     out.Push(v[0], Eigen::Vector3d(v[1], v[2], v[3]), Eigen::Quaterniond(xyzw / scale));
@@ -122,7 +123,7 @@ Trajectory ParseTum(const std::string& text, const std::string& name) {
 Trajectory ReadTum(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    throw FileFormatError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
+    throw glio::InputError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
   }
   std::stringstream buffer;
   buffer << file.rdbuf();

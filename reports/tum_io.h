@@ -5,18 +5,12 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace reports {
+#include "common/input_error.h"
 
-// Bad content of a user-supplied file; the message names file:line and what was expected.
-// Callers at the edge (app/) turn it into exit code 2.
-class FileFormatError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace reports {
 
 // Bounds of a TUM line: coordinates beyond any Earth-bound trajectory (assumption: 1e9 m, far
 // beyond ECEF's 6.4e6 m and UTM's 1e7 m northings) and stamps beyond 1e12 s (Unix time is
@@ -42,8 +36,9 @@ struct Trajectory {
 };
 
 // Reads a TUM file: '#' lines and blank lines are skipped; every other line must hold exactly
-// 8 finite numbers with a non-zero quaternion, which is normalised. Throws FileFormatError
-// ("path:line: ...") on a malformed line and std::runtime_error when the file cannot be opened.
+// 8 finite numbers with a non-zero quaternion, which is normalised. Throws glio::InputError
+// (common/input_error.h, exit code 2) "path:line: ..." on a malformed line and "path: cannot open
+// file" when the file cannot be opened.
 Trajectory ReadTum(const std::string& path);
 // Parses TUM text; `name` is used in error messages in place of a path.
 Trajectory ParseTum(const std::string& text, const std::string& name);

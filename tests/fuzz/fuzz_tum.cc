@@ -1,5 +1,5 @@
 // libFuzzer target: the TUM trajectory reader (glio eval, --gt, run folders). Properties: bad
-// input is a FileFormatError; a trajectory that reads has finite, bounded poses and unit
+// input is a glio::InputError; a trajectory that reads has finite, bounded poses and unit
 // quaternions, and writes and reads back to as many poses.
 #include <cmath>
 #include <cstdint>
@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   reports::Trajectory t;
   try {
     t = reports::ParseTum(text, "fuzz.tum");
-  } catch (const reports::FileFormatError&) {
+  } catch (const glio::InputError&) {
     return 0;
   }
   for (std::size_t i = 0; i < t.size(); ++i) {

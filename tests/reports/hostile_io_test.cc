@@ -29,7 +29,7 @@ TEST(HostileIo, HugeTumCoordinatesAreRejectedNamingTheLine) {
     try {
       ParseTum(std::string("0 0 0 0 0 0 0 1\n") + line + "\n", "big.tum");
       ADD_FAILURE() << line << ": accepted";
-    } catch (const FileFormatError& e) {
+    } catch (const glio::InputError& e) {
       EXPECT_EQ(std::string(e.what()).rfind("big.tum:2: column", 0), 0u) << e.what();
     }
   }

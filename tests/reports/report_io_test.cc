@@ -1,11 +1,15 @@
-// Tests reports/tum_io, report_json and csv_io: round trips, byte-stable output, and bad input
-// naming file:line (TUM) or the key (report.json).
+// Tests reports/tum_io, report_json (and its schema, report_schema.h) and csv_io: round trips,
+// byte-stable output, and bad input naming file:line (TUM) or the key path (report.json).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
+#include <vector>
 
+#include "common/input_error.h"
 #include "reports/csv_io.h"
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
@@ -33,7 +37,7 @@ TEST(TumIo, MalformedLinesNameFileAndLine) {
   const auto message = [](const std::string& text) {
     try {
       ParseTum(text, "est.tum");
-    } catch (const FileFormatError& e) {
+    } catch (const glio::InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -42,7 +46,7 @@ TEST(TumIo, MalformedLinesNameFileAndLine) {
   EXPECT_NE(message("# c\n0 0 0 abc 0 0 0 1\n").find("est.tum:2: column 4"), std::string::npos);
   EXPECT_NE(message("0 0 0 0 0 0 0 0\n").find("est.tum:1: quaternion"), std::string::npos);
   EXPECT_NE(message("0 0 0 nan 0 0 0 1\n").find("est.tum:1:"), std::string::npos);
-  EXPECT_THROW(ReadTum(TempPath("missing.tum")), FileFormatError);
+  EXPECT_THROW(ReadTum(TempPath("missing.tum")), glio::InputError);
 }
 
 TEST(TumIo, WriteReadRoundTrip) {
@@ -112,13 +116,148 @@ TEST(ReportJson, BadReportsNameTheKey) {
   try {
     ReadRunReport(path);
     FAIL() << "no error";
-  } catch (const FileFormatError& e) {
+  } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'scenario'"), std::string::npos) << e.what();
   }
   WriteText(path, "{not json");
-  EXPECT_THROW(ReadRunReport(path), FileFormatError);
+  EXPECT_THROW(ReadRunReport(path), glio::InputError);
   WriteText(path, "{\"schema\": \"other/2\"}");
-  EXPECT_THROW(ReadRunReport(path), FileFormatError);
+  EXPECT_THROW(ReadRunReport(path), glio::InputError);
+}
+
+// A report with a value other than the default in every key the schema declares.
+RunReport FullSample() {
+  RunReport r = Sample();
+  ModeReport& m = r.runs[1].second;
+  m.headline = "anchored";
+  m.ate_anchored.rot_deg = Stats{1.5, 1.25, 1.0, 0.5, 0.25, 3.0, 9};
+  m.align = "sim3";
+  m.alignment = AlignmentBlock{{4.0, 2.0, 0.5}, 0.7, true, "ill conditioned"};
+  m.rpe = RpeBlock{Stats{0.2, 0.1, 0.1, 0.05, 0.0, 0.4, 50}, Stats{}, 10.0, "f"};
+  m.rpe_segments.push_back(RpeSegment{10.0, 12, 0.01, 0.02, 0.03, 0.04, 0.05});
+  m.kitti = KittiBlock{2.5, 0.75, 4};
+  m.drift_pct_per_100m = 1.25;
+  m.row_switches.headland_count = 1;
+  m.row_switches.row_correct_fraction = 0.875;
+  m.row_switches.lateral_err_m.max = 0.625;
+  OutageScore& o = m.gnss_outages[0];
+  o.max_error_m = 1.5;
+  o.error_at_end_m = 1.25;
+  o.recovery_s = 2.5;
+  o.cause = "canopy";
+  o.pre_rmse_m = 0.125;
+  o.recovery_threshold_m = 0.25;
+  o.return_status = "fixed";
+  o.recovery_scored = false;
+  m.gnss = GnssCounts{100, 60, 20, 10, 10, 80, 5};
+  m.timing = TimingBlock{12.5, 20.0, 30.0, 5.0, 60.0, 12.0};
+  m.memory = MemoryBlock{3.5, 3.25, 10.5, 42};
+  m.matched_poses = 600;
+  m.passed = false;
+  m.failure = "diverged";
+  r.seed = 18446744073709551615u;  // the largest seed
+  return r;
+}
+
+TEST(ReportJson, WrittenThenReadBackGivesTheSameStructure) {
+  const RunReport r = FullSample();
+  const RunReport back = RunReportFromJson(ToJson(r), "full.json");
+  EXPECT_EQ(ToJson(back), ToJson(r));
+  EXPECT_EQ(back.seed, r.seed);
+  ASSERT_NE(back.Find("glio"), nullptr);
+  const ModeReport& m = *back.Find("glio");
+  EXPECT_EQ(m.headline, "anchored");
+  EXPECT_EQ(m.ate_anchored.rot_deg.n, 9);
+  EXPECT_EQ(m.alignment.singular_values, (std::vector<double>{4.0, 2.0, 0.5}));
+  EXPECT_TRUE(m.alignment.ill_conditioned);
+  EXPECT_EQ(m.rpe.unit, "f");
+  ASSERT_EQ(m.rpe_segments.size(), 1u);
+  EXPECT_EQ(m.rpe_segments[0].q3, 0.04);
+  EXPECT_EQ(m.kitti.r_err_deg_per_100m.value_or(-1.0), 0.75);
+  EXPECT_EQ(m.gnss_outages[0].recovery_s.value_or(-1.0), 2.5);
+  EXPECT_EQ(m.gnss_outages[0].return_status, "fixed");
+  EXPECT_FALSE(m.gnss_outages[0].recovery_scored);
+  EXPECT_EQ(m.gnss.float_, 20);
+  EXPECT_EQ(m.timing.scan_ms_p95, 20.0);
+  EXPECT_EQ(m.memory.keyframes, 42);
+  EXPECT_EQ(m.matched_poses, 600);
+  EXPECT_EQ(m.failure, "diverged");
+  EXPECT_EQ(back.Find("lo")->failure, "");  // an empty failure is not written
+  EXPECT_EQ(back.expect, r.expect);
+}
+
+TEST(ReportJson, NonFiniteNumbersAreWrittenNullAndReadBackAsNaN) {
+  RunReport r = Sample();
+  r.runs[0].second.drift_pct_per_100m = std::numeric_limits<double>::infinity();
+  const nlohmann::ordered_json j = ToJson(r);
+  EXPECT_TRUE(j["runs"]["lo"]["drift_pct_per_100m"].is_null());
+  EXPECT_TRUE(std::isnan(RunReportFromJson(j, "x.json").runs[0].second.drift_pct_per_100m));
+}
+
+TEST(ReportJson, WrongTypedKeysAreRefusedNamingTheKey) {
+  const auto message = [](const std::vector<std::string>& path, nlohmann::ordered_json value) {
+    nlohmann::ordered_json j = ToJson(FullSample());
+    nlohmann::ordered_json* at = &j;
+    for (const std::string& key : path) at = &(*at)[key];
+    *at = std::move(value);
+    try {
+      RunReportFromJson(j, "runs/a/report.json");
+    } catch (const glio::InputError& e) {
+      EXPECT_EQ(e.exit_code(), 2);
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message({"runs", "glio", "rpe", "delta"}, "ten"),
+            "runs/a/report.json: key 'runs.glio.rpe.delta': expected a number");
+  EXPECT_EQ(message({"runs", "glio", "gnss", "epochs"}, 1.5),
+            "runs/a/report.json: key 'runs.glio.gnss.epochs': expected an integer");
+  EXPECT_EQ(message({"runs", "lo", "passed"}, "yes"),
+            "runs/a/report.json: key 'runs.lo.passed': expected true or false");
+  EXPECT_EQ(message({"runs", "glio", "timing", "scan_ms", "p95"}, nlohmann::ordered_json::array()),
+            "runs/a/report.json: key 'runs.glio.timing.scan_ms.p95': expected a number");
+  EXPECT_EQ(message({"runs", "glio", "kitti", "t_err_pct"}, true),
+            "runs/a/report.json: key 'runs.glio.kitti.t_err_pct': expected a number or null");
+  EXPECT_EQ(message({"runs", "glio", "gnss_outages"}, 3),
+            "runs/a/report.json: key 'runs.glio.gnss_outages': expected a list");
+  EXPECT_EQ(message({"seed"}, "7"), "runs/a/report.json: key 'seed': expected an integer");
+  EXPECT_EQ(message({"runs"}, nlohmann::ordered_json::array()),
+            "runs/a/report.json: key 'runs': expected a map of mode to report");
+  EXPECT_EQ(message({"schema"}, "glio.report/2"),
+            "runs/a/report.json: key 'schema': expected \"glio.report/1\", got \"glio.report/2\"");
+}
+
+TEST(ReportJson, KeysOfLaterVersionsMayBeMissingTogether) {
+  nlohmann::ordered_json j = ToJson(FullSample());
+  nlohmann::ordered_json& mode = j["runs"]["glio"];
+  // A report from before the anchored ATE: align, headline and alignment came with it.
+  for (const char* key : {"ate_anchored", "align", "headline", "alignment", "rpe_segments",
+                          "memory", "matched_poses", "passed", "failure"}) {
+    mode.erase(key);
+  }
+  mode["gnss_outages"][0].erase("return_status");
+  mode["gnss_outages"][0].erase("recovery_scored");
+  const ModeReport m = RunReportFromJson(j, "old.json").runs[1].second;
+  EXPECT_EQ(m.headline, ModeReport{}.headline);
+  EXPECT_EQ(m.align, "se3");
+  EXPECT_TRUE(m.rpe_segments.empty());
+  EXPECT_EQ(m.memory.keyframes, 0);
+  EXPECT_TRUE(m.passed);
+  EXPECT_EQ(m.gnss_outages[0].return_status, "none");
+  // With the key they came with, the others are required.
+  j = ToJson(FullSample());
+  j["runs"]["glio"].erase("alignment");
+  EXPECT_THROW(RunReportFromJson(j, "x.json"), glio::InputError);
+  j = ToJson(FullSample());
+  j["runs"]["glio"]["gnss_outages"][0].erase("recovery_scored");
+  try {
+    RunReportFromJson(j, "x.json");
+    FAIL() << "no error";
+  } catch (const glio::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "x.json: key 'runs.glio.gnss_outages[].recovery_scored': expected a value (key is "
+              "missing)");
+  }
 }
 
 TEST(CsvIo, ErrorsAndGnssRoundTrip) {
@@ -150,7 +289,7 @@ TEST(CsvIo, ErrorsAndGnssRoundTrip) {
   try {
     ReadErrorsCsv(path);
     FAIL() << "no error";
-  } catch (const FileFormatError& e) {
+  } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("errors.csv:2:"), std::string::npos) << e.what();
   }
   // An integer column beyond int: rejected at its line (the cast was undefined; fuzz_csv).
@@ -160,7 +299,7 @@ TEST(CsvIo, ErrorsAndGnssRoundTrip) {
   try {
     ReadErrorsCsv(path);
     FAIL() << "no error";
-  } catch (const FileFormatError& e) {
+  } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("errors.csv:2: column 'clear_sats'"), std::string::npos)
         << e.what();
   }
