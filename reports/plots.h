@@ -22,6 +22,8 @@ namespace reports {
 Color ModeColor(const std::string& mode, int order = 0);
 // Colour of a GNSS receiver state (fixed, float, single, none).
 Color GnssStateColor(const std::string& state);
+// Colour of GNSS outages (bands, shading) in every figure.
+inline constexpr Color kOutageColor{240, 210, 40, 255};
 
 struct TimeInterval {
   double start_s = 0.0;

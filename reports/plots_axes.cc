@@ -137,4 +137,43 @@ double DrawLegend(Canvas& canvas,
   return h;
 }
 
+void DrawLegendRow(Canvas& canvas,
+                   double left_px,
+                   double top_px,
+                   const std::vector<LegendEntry>& entries,
+                   double gap_px) {
+  constexpr double kSwatch = 28.0;
+  double x = left_px;
+  const double y = top_px;
+  for (const LegendEntry& e : entries) {
+    const double w = TextSize(e.label, 2.0).x();
+    switch (e.kind) {
+      case LegendEntry::Kind::kLine:
+        canvas.DrawLine({x, y + 7}, {x + kSwatch, y + 7}, e.color, 3.0);
+        break;
+      case LegendEntry::Kind::kDashed:
+        canvas.DrawDashedPolyline({{x, y + 7}, {x + kSwatch, y + 7}}, e.color, 3.0, 7.0, 4.0);
+        break;
+      case LegendEntry::Kind::kDot:
+        canvas.FillCircle({x + 0.5 * kSwatch, y + 7}, 5.0, e.color);
+        break;
+      case LegendEntry::Kind::kBox:
+        canvas.FillRect(x, y, x + kSwatch, y + 14, e.color);
+        break;
+    }
+    canvas.DrawText(x + 36, y, e.label, PlotSmallStyle());
+    x += 36 + w + gap_px;
+  }
+}
+
+void DrawFrameTitleAndLegend(Canvas& canvas, const FigureFrame& frame) {
+  canvas.DrawText(frame.title_px.x(), frame.title_px.y(), frame.title, PlotTitleStyle());
+  if (frame.legend_layout == FigureFrame::LegendLayout::kColumn) {
+    DrawLegend(canvas, frame.legend_px.x(), frame.legend_px.y(), frame.legend);
+  } else {
+    DrawLegendRow(canvas, frame.legend_px.x(), frame.legend_px.y(), frame.legend,
+                  frame.legend_gap_px);
+  }
+}
+
 }  // namespace reports

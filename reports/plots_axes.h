@@ -1,4 +1,5 @@
-// Shared pieces of the plots: a linear x/y axis box with "nice" ticks, and a legend.
+// Shared pieces of the plots: a linear x/y axis box with "nice" ticks, legends, and the frame
+// every figure of reports/plots.h shares (canvas, body, title, legend).
 #pragma once
 
 #include <Eigen/Core>
@@ -48,5 +49,50 @@ double DrawLegend(Canvas& canvas,
                   double right_px,
                   double top_px,
                   const std::vector<LegendEntry>& entries);
+// Legend as one row from (left_px, top_px): swatch, label, then `gap_px` before the next entry.
+void DrawLegendRow(Canvas& canvas,
+                   double left_px,
+                   double top_px,
+                   const std::vector<LegendEntry>& entries,
+                   double gap_px);
+
+// The frame of a figure: its canvas, title and legend. Render* functions fill one in, then
+// draw their axes and series as the body of DrawFigure.
+struct FigureFrame {
+  int width_px = 1600;
+  int height_px = 900;
+  Color background = palette::kWhite;
+  std::string title;
+  Eigen::Vector2d title_px{90.0, 18.0};  // top-left of the title
+  std::vector<LegendEntry> legend;
+  enum class LegendLayout { kColumn, kRow } legend_layout = LegendLayout::kRow;
+  Eigen::Vector2d legend_px{0.0, 0.0};  // kColumn: the box's top-right corner; kRow: top-left
+  double legend_gap_px = 28.0;          // kRow: space after each label
+};
+
+// Draws the title and the legend of `frame` (on top of the body).
+void DrawFrameTitleAndLegend(Canvas& canvas, const FigureFrame& frame);
+
+// A figure: a canvas of the frame's size and background, `draw_body(canvas)` (axes, series),
+// then the title and the legend on top.
+template <class DrawBody>
+Canvas DrawFigure(const FigureFrame& frame, DrawBody&& draw_body) {
+  Canvas canvas(frame.width_px, frame.height_px, frame.background);
+  draw_body(canvas);
+  DrawFrameTitleAndLegend(canvas, frame);
+  return canvas;
+}
+
+// The modes of `items` (rows or points with a `mode`) in the order they first appear.
+template <class T>
+std::vector<std::string> ModesInOrder(const std::vector<T>& items) {
+  std::vector<std::string> modes;
+  for (const T& item : items) {
+    bool seen = false;
+    for (const std::string& mode : modes) seen = seen || mode == item.mode;
+    if (!seen) modes.push_back(item.mode);
+  }
+  return modes;
+}
 
 }  // namespace reports
