@@ -190,11 +190,9 @@ class JsonReadVisitor {
     if (!v->is_array()) Fail(name, "a list");
     std::vector<Elem> elements;
     for (const Json& e : *v) {
-      Elem element{};
       frames_.push_back({&e, Prefix() + name + "[]."});
-      visit(element);
+      visit(elements.emplace_back());
       frames_.pop_back();
-      elements.push_back(std::move(element));
     }
     *list = std::move(elements);
   }
@@ -206,11 +204,11 @@ class JsonReadVisitor {
     if (!v.is_object()) Fail(name, "a map of mode to report");
     std::vector<std::pair<std::string, Elem>> elements;
     for (const auto& [mode, value] : v.items()) {
-      Elem element{};
       frames_.push_back({&value, Prefix() + name + "." + mode + "."});
-      visit(element);
+      std::pair<std::string, Elem>& element = elements.emplace_back();
+      element.first = mode;
+      visit(element.second);
       frames_.pop_back();
-      elements.emplace_back(mode, std::move(element));
     }
     *map = std::move(elements);
   }
