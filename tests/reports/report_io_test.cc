@@ -238,7 +238,7 @@ TEST(ReportJson, KeysOfLaterVersionsMayBeMissingTogether) {
   mode["gnss_outages"][0].erase("return_status");
   mode["gnss_outages"][0].erase("recovery_scored");
   const ModeReport m = RunReportFromJson(j, "old.json").runs[1].second;
-  EXPECT_EQ(m.headline, ModeReport{}.headline);
+  EXPECT_EQ(m.headline, "aligned");
   EXPECT_EQ(m.align, "se3");
   EXPECT_TRUE(m.rpe_segments.empty());
   EXPECT_EQ(m.memory.keyframes, 0);
