@@ -3,7 +3,8 @@ project(glio_sim VERSION 0.1.0 LANGUAGES C CXX)
 
 # GLIO-sim: the GLIO fusion core (fusion/) and the orchard simulation-in-the-loop harness.
 # Module targets: glio_common (header-only units), glio_fusion_types (header-only messages),
-# glio_fusion, glio_worlds, glio_sim, glio_harness, glio_reports, and the
+# glio_fusion, glio_feed (the sensor-message stream and its feeder), glio_worlds, glio_sim,
+# glio_harness, glio_reports, and the
 # `glio` CLI. Dependency rule (DESIGN.md): fusion and worlds link nothing of ours.
 
 set(CMAKE_CXX_STANDARD 17)
@@ -38,7 +39,7 @@ if(GLIO_SANITIZE)
 endif()
 
 # Every module library target; each folder owns its own CMakeLists.txt.
-foreach(module common fusion worlds sim reports metrics datasets harness app)
+foreach(module common fusion feed worlds sim reports metrics datasets harness app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -41,22 +41,14 @@ void Record(const RecordArgs& args) {
   harness::CloudLayout layout = harness::CloudLayout::kVelodyne;
   harness::ParseCloudLayout(args.layout, &layout);
   const harness::DatasetMetadata metadata = harness::RecordMetadata(scenario, layout);
-  // A path that cannot be created is bad input (exit 2); a failure while writing is not (1).
-  std::unique_ptr<harness::DatasetWriter> writer;
-  try {
-    writer = std::make_unique<harness::DatasetWriter>(args.out_path, metadata, options);
-  } catch (const harness::DatasetError& e) {
-    throw ExitError(2, e.what());
-  }
+  // A path that cannot be created is bad input (exit 2); a failure while writing is not (1): the
+  // writer's glio::InputError carries its exit code to main.
+  harness::DatasetWriter writer(args.out_path, metadata, options);
   harness::Progress progress("record " + scenario.name, scenario.duration_s, "sim s");
-  harness::RecordSummary summary;
-  try {
-    summary = harness::RecordScenario(scenario, writer.get(), [&](double t_s, std::size_t scans) {
-      if (!args.quiet) progress.Update(t_s, fmt::format("{} scans", scans));
-    });
-  } catch (const harness::DatasetError& e) {
-    throw ExitError(1, e.what());
-  }
+  const harness::RecordSummary summary =
+      harness::RecordScenario(scenario, &writer, [&](double t_s, std::size_t scans) {
+        if (!args.quiet) progress.Update(t_s, fmt::format("{} scans", scans));
+      });
   if (!args.quiet) progress.Finish(fmt::format("{} scans", summary.scans));
   std::fprintf(
       stderr, "glio record: wrote %s: %zu messages, %zu scans, %zu truth poses (%s, %s layout%s)\n",

@@ -64,15 +64,11 @@ void Replay(const ReplayArgs& args) {
   }
   harness::ReplayResult result;
   reports::Trajectory gt;
-  try {
-    result = harness::RunReplay(options, config);
-    gt = args.gt_path.empty()
-             ? result.truth
-             : harness::ReadGroundTruthFile(args.gt_path, result.scan_stamps_s,
-                                            result.metadata.extrinsics.T_body_lidar);
-  } catch (const harness::DatasetError& e) {
-    throw ExitError(2, e.what());
-  }
+  // Unusable input is a glio::InputError (exit code 2), mapped in main.
+  result = harness::RunReplay(options, config);
+  gt = args.gt_path.empty() ? result.truth
+                            : harness::ReadGroundTruthFile(args.gt_path, result.scan_stamps_s,
+                                                           result.metadata.extrinsics.T_body_lidar);
   const double n = static_cast<double>(result.scan_ms.size());
   const std::string speed =
       fmt::format("{:.1f} scans/s", result.fusion_s > 0 ? n / result.fusion_s : 0.0);

@@ -138,8 +138,9 @@ void RegisterRun(CLI::App& app) {
       ->check(CLI::IsMember({"glio", "lio", "lo", "gnss", "all"}));
   cmd->add_flag("--print-config", args->print_config,
                 "Print the fully merged scenario (file + --set + --seed) as YAML and exit");
-  cmd->add_flag("--sim-only", args->sim_only,
-                "Only simulate: write gt.tum, imu.csv, gnss.csv and scans/ (no fusion)");
+  cmd->add_flag(
+      "--sim-only", args->sim_only,
+      "Only simulate: write the KITTI-style folder of glio record --format kitti (no fusion)");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", args->quiet, "No progress bar and no summary table");

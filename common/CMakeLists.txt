@@ -1,2 +1,2 @@
-# Header-only constants of every module (units.h); links nothing.
-glio_module(glio_common)
+# Header-only pieces of every module: units.h, input_error.h, pose_interpolation.h (Eigen only).
+glio_module(glio_common PUBLIC_LIBS Eigen3::Eigen)

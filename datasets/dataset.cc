@@ -142,25 +142,39 @@ DatasetWriter::~DatasetWriter() {
   if (impl_ && !impl_->closed) {
     try {
       Close();
-    } catch (const DatasetError&) {
+    } catch (const glio::InputError&) {
       // A destructor must not throw; callers that care call Close() themselves.
     }
   }
 }
 
+namespace {
+
+// A failure while a run writes is an I/O failure mid-run (exit code 1), not bad input.
+template <typename Write>
+void WriteMidRun(const Write& write) {
+  try {
+    write();
+  } catch (const glio::InputError& e) {
+    throw glio::InputError(e.what(), 1);
+  }
+}
+
+}  // namespace
+
 void DatasetWriter::Write(const SensorMessage& message) {
-  impl_->backend->Write(message);
+  WriteMidRun([&] { impl_->backend->Write(message); });
   ++impl_->num_messages;
 }
 
 void DatasetWriter::WriteTruth(const fusion::StampedPose& pose) {
-  impl_->backend->WriteTruth(pose);
+  WriteMidRun([&] { impl_->backend->WriteTruth(pose); });
 }
 
 void DatasetWriter::Close() {
   if (impl_->closed) return;
   impl_->closed = true;
-  impl_->backend->Close();
+  WriteMidRun([&] { impl_->backend->Close(); });
 }
 
 std::size_t DatasetWriter::num_messages() const { return impl_->num_messages; }
@@ -181,7 +195,7 @@ ReadReport ReadDatasetTrajectory(const std::string& path,
                                  reports::Trajectory* truth) {
   struct stat info {};
   if (stat(path.c_str(), &info) != 0) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: no such file or directory (expected a ROS1 bag, a ROS 2 MCAP file or "
                     "a KITTI-style folder)",
                     path));
@@ -238,7 +252,7 @@ Eigen::Isometry3d PoseFromNode(const YAML::Node& node,
                                const std::string& where,
                                const std::string& key) {
   if (!node.IsSequence() || node.size() != 12) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: {} must be a list of 12 numbers (3x4 row major)", where, key));
   }
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -271,7 +285,7 @@ bool MetadataFromYaml(const std::string& text, const std::string& where, Dataset
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw DatasetError(fmt::format("{}:{}: invalid YAML: {}", where, e.mark.line + 1, e.msg));
+    throw glio::InputError(fmt::format("{}:{}: invalid YAML: {}", where, e.mark.line + 1, e.msg));
   }
   try {
     if (root["lidar_model"]) m->lidar_model = root["lidar_model"].as<std::string>();
@@ -279,13 +293,13 @@ bool MetadataFromYaml(const std::string& text, const std::string& where, Dataset
       m->lidar_rate_hz = root["lidar_rate_hz"].as<double>();
       const std::string error = ImpossibleLidarRate(m->lidar_rate_hz);
       if (!error.empty()) {
-        throw DatasetError(
+        throw glio::InputError(
             fmt::format("{}:{}: {}", where, root["lidar_rate_hz"].Mark().line + 1, error));
       }
     }
     if (root["cloud_layout"] &&
         !ParseCloudLayout(root["cloud_layout"].as<std::string>(), &m->cloud_layout)) {
-      throw DatasetError(
+      throw glio::InputError(
           fmt::format("{}: cloud_layout must be velodyne, robosense, ouster or xyzi", where));
     }
     if (root["source"]) m->source = root["source"].as<std::string>();
@@ -301,7 +315,7 @@ bool MetadataFromYaml(const std::string& text, const std::string& where, Dataset
     m->extrinsics.T_body_imu = PoseFromNode(root["T_body_imu"], where, "T_body_imu");
     m->extrinsics.T_body_antenna = PoseFromNode(root["T_body_antenna"], where, "T_body_antenna");
   } catch (const YAML::Exception& e) {
-    throw DatasetError(fmt::format("{}:{}: {}", where, e.mark.line + 1, e.msg));
+    throw glio::InputError(fmt::format("{}:{}: {}", where, e.mark.line + 1, e.msg));
   }
   CheckExtrinsics(m->extrinsics, where);
   return true;
@@ -314,103 +328,8 @@ void CheckExtrinsics(const fusion::Extrinsics& e, const std::string& where) {
       {"T_body_antenna", &e.T_body_antenna}};
   for (const auto& [name, T] : poses) {
     const std::string error = ImpossiblePose(*T);
-    if (!error.empty()) throw DatasetError(fmt::format("{}: {}: {}", where, name, error));
+    if (!error.empty()) throw glio::InputError(fmt::format("{}: {}: {}", where, name, error));
   }
-}
-
-bool SanitizeCloud(fusion::PointCloud* cloud, bool has_time, double period_s, ReadReport* report) {
-  // Drop non-finite points, keeping the arrays in step.
-  const std::size_t n = cloud->points_lidar.size();
-  const bool has_intensity = cloud->intensity.size() == n;
-  const bool has_ring = cloud->ring.size() == n;
-  const bool time_ok = has_time && cloud->time_offset_s.size() == n;
-  // A point time far outside the sweep (e.g. 1e30 s) is impossible: the point is dropped.
-  const double max_offset_s = kMaxPointTimePeriods * period_s;
-  std::size_t kept = 0;
-  std::size_t bad_times = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool finite =
-        cloud->points_lidar[i].allFinite() && (!time_ok || std::isfinite(cloud->time_offset_s[i]));
-    if (!finite) continue;
-    if (time_ok && !(std::abs(static_cast<double>(cloud->time_offset_s[i])) <= max_offset_s)) {
-      ++bad_times;
-      continue;
-    }
-    cloud->points_lidar[kept] = cloud->points_lidar[i];
-    if (has_intensity) cloud->intensity[kept] = cloud->intensity[i];
-    if (has_ring) cloud->ring[kept] = cloud->ring[i];
-    if (time_ok) cloud->time_offset_s[kept] = cloud->time_offset_s[i];
-    ++kept;
-  }
-  report->nan_points_dropped += n - kept - bad_times;
-  report->impossible_point_times_dropped += bad_times;
-  cloud->points_lidar.resize(kept);
-  if (has_intensity) cloud->intensity.resize(kept);
-  if (has_ring) cloud->ring.resize(kept);
-  if (time_ok) cloud->time_offset_s.resize(kept);
-  if (kept == 0) {
-    ++report->empty_scans_dropped;
-    return false;
-  }
-  if (!has_ring) {
-    cloud->ring.assign(kept, 0);
-    ++report->scans_without_ring;
-  }
-  if (!time_ok) {
-    cloud->time_offset_s = AzimuthPointTimes(cloud->points_lidar, period_s);
-    ++report->scans_without_point_time;
-  }
-  // Offsets must be >= 0: a stamp at the end of the sweep (negative offsets) moves to its start.
-  float min_offset = std::numeric_limits<float>::infinity();
-  for (float t : cloud->time_offset_s) min_offset = std::min(min_offset, t);
-  if (min_offset < 0.0f) {
-    cloud->t_start_s += static_cast<double>(min_offset);
-    for (float& t : cloud->time_offset_s) t -= min_offset;
-  }
-  return true;
-}
-
-void SummarizeWarnings(ReadReport* r) {
-  if (r->nan_points_dropped > 0) {
-    r->warnings.push_back(fmt::format("dropped {} NaN/inf points", r->nan_points_dropped));
-  }
-  if (r->scans_without_point_time > 0) {
-    r->warnings.push_back(fmt::format(
-        "{} scans had no per-point time: times set from azimuth (constant-velocity deskew)",
-        r->scans_without_point_time));
-  }
-  if (r->scans_without_ring > 0) {
-    r->warnings.push_back(
-        fmt::format("{} scans had no ring field: ring set to 0", r->scans_without_ring));
-  }
-  if (r->non_monotonic_dropped > 0) {
-    r->warnings.push_back(
-        fmt::format("dropped {} messages whose stamp did not increase on their topic",
-                    r->non_monotonic_dropped));
-  }
-  if (r->impossible_imu_dropped > 0) {
-    r->warnings.push_back(
-        fmt::format("dropped {} IMU samples that are non-finite or far beyond any IMU's range",
-                    r->impossible_imu_dropped));
-  }
-  if (r->impossible_point_times_dropped > 0) {
-    r->warnings.push_back(fmt::format(
-        "dropped {} points whose time is more than {} sweep periods from the scan stamp",
-        r->impossible_point_times_dropped, kMaxPointTimePeriods));
-  }
-  if (r->empty_scans_dropped > 0) {
-    r->warnings.push_back(
-        fmt::format("dropped {} scans without valid points", r->empty_scans_dropped));
-  }
-}
-
-void UseFallbackExtrinsics(const ReadOptions& options,
-                           const std::string& missing,
-                           DatasetMetadata* metadata,
-                           ReadReport* report) {
-  if (options.has_default_extrinsics) metadata->extrinsics = options.default_extrinsics;
-  report->extrinsics_source = options.has_default_extrinsics ? "preset" : "default (Table 1)";
-  report->warnings.push_back(missing + ": using " + report->extrinsics_source);
 }
 
 }  // namespace internal

@@ -58,26 +58,24 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "common/input_error.h"
+#include "feed/sensor_message.h"
 #include "fusion/extrinsics.h"
 #include "fusion/types.h"
 #include "reports/tum_io.h"
 
 namespace harness {
 
-// One message of the stream the fusion core is fed.
-using SensorMessage = std::variant<fusion::ImuSample, fusion::GnssFix, fusion::PointCloud>;
+// One message of the stream the fusion core is fed (the simulator's and the feeder's type too).
+using SensorMessage = feed::SensorMessage;
 
-// Bad or unusable dataset input (the CLI turns it into exit code 2). The message names the file
-// and what was expected.
-class DatasetError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Bad or unusable dataset input is a glio::InputError (common/input_error.h) naming the file and
+// what was expected: exit code 2, except a failure of DatasetWriter::Write/WriteTruth/Close (an
+// I/O failure while a run writes), exit code 1.
 
 enum class DatasetFormat { kBag, kKitti, kMcap };
 enum class CloudLayout { kVelodyne, kRobosense, kOuster, kXyzi };
@@ -139,7 +137,7 @@ struct WriteOptions {
 };
 
 // Streams messages to a bag file, an MCAP file or a KITTI-style folder. Messages are written in the
-// order given (the feeding order); truth poses may be interleaved. Throws DatasetError on I/O
+// order given (the feeding order); truth poses may be interleaved. Throws glio::InputError on I/O
 // errors.
 class DatasetWriter {
  public:
@@ -204,7 +202,7 @@ using MessageSink = std::function<void(const SensorMessage&)>;
 // Reads a bag file, an MCAP file (by its magic bytes or a .mcap name) or a KITTI-style folder (a
 // directory) and calls
 // `sink` for every message in feeding order, holding at most one sweep in memory. Fills
-// `metadata` (extrinsics, frames, lidar model) and `truth` when not null. Throws DatasetError
+// `metadata` (extrinsics, frames, lidar model) and `truth` when not null. Throws glio::InputError
 // for data that cannot be used (missing/truncated file, no LiDAR topic, unknown field layout).
 ReadReport ReadDataset(const std::string& path,
                        const ReadOptions& options,

@@ -19,7 +19,7 @@ class BagOutput {
       bag_->setCompression(options.lz4 ? rosbag::compression::LZ4
                                        : rosbag::compression::Uncompressed);
     } catch (const rosbag::BagException& e) {
-      throw DatasetError(fmt::format("{}: cannot create bag: {}", path, FirstLine(e.what())));
+      throw glio::InputError(fmt::format("{}: cannot create bag: {}", path, FirstLine(e.what())));
     }
   }
   BagOutput(const BagOutput&) = delete;
@@ -58,7 +58,7 @@ class BagOutput {
  private:
   [[noreturn]] void Fail(const rosbag::BagException& e) {
     failed_ = true;
-    throw DatasetError(fmt::format("{}: write failed: {}", path_, FirstLine(e.what())));
+    throw glio::InputError(fmt::format("{}: write failed: {}", path_, FirstLine(e.what())));
   }
 
   std::string path_;

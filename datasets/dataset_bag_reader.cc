@@ -45,17 +45,17 @@ template <class Fn>
 void Guarded(const std::string& path, Fn&& fn) {
   try {
     fn();
-  } catch (const DatasetError&) {
+  } catch (const glio::InputError&) {
     throw;
   } catch (const rosbag::BagException& e) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: unreadable bag ({}): truncated or unindexed? try `rosbag reindex`", path,
                     FirstLine(e.what())));
   } catch (const ros::Exception& e) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: corrupt message data ({}): truncated bag?", path, FirstLine(e.what())));
   } catch (const std::bad_alloc&) {
-    throw DatasetError(fmt::format("{}: corrupt record sizes: truncated bag?", path));
+    throw glio::InputError(fmt::format("{}: corrupt record sizes: truncated bag?", path));
   }
 }
 

@@ -71,7 +71,7 @@ std::string MetadataToYaml(const DatasetMetadata& metadata);
 // the text carries no extrinsics.
 bool MetadataFromYaml(const std::string& text, const std::string& where, DatasetMetadata* metadata);
 
-// Throws DatasetError naming `where` and the transform when an extrinsic is not a finite rigid
+// Throws glio::InputError naming `where` and the transform when an extrinsic is not a finite rigid
 // transform.
 void CheckExtrinsics(const fusion::Extrinsics& extrinsics, const std::string& where);
 
@@ -82,5 +82,39 @@ bool SanitizeCloud(fusion::PointCloud* cloud, bool has_time, double period_s, Re
 
 // Adds the per-kind warning lines from the counters.
 void SummarizeWarnings(ReadReport* report);
+
+// The report's closing fields: the point-time convention when the reader found none, the
+// per-kind warnings; throws glio::InputError(no_scans_error) when no scan was usable.
+void FinishReport(const std::string& no_scans_error, ReadReport* report);
+
+// The phases every reader runs in this order (ReadKitti, and ReadRosRecording for bags and MCAP
+// files), `format` supplying its own steps:
+//   1. format.Open(report): what the recording holds (topics, files);
+//   2. format.ReadMetadata(metadata, report): lidar model, rate, frames and the extrinsics, false
+//      when it carries none; then the fallback extrinsics (UseFallbackExtrinsics, the reason from
+//      format.MissingExtrinsics(report));
+//   3. the sweep period: the metadata's LiDAR rate, else options.default_scan_period_s;
+//   4. format.Stream(metadata, period_s, sink, truth, report): every message to the sink in
+//      feeding order, the truth into `truth` when not null, the repairs counted;
+//   5. FinishReport with format.NoScansError(report).
+template <class Format>
+ReadReport ReadInPhases(Format& format,
+                        DatasetFormat kind,
+                        const ReadOptions& options,
+                        const MessageSink& sink,
+                        DatasetMetadata* metadata,
+                        reports::Trajectory* truth) {
+  ReadReport report;
+  report.format = kind;
+  format.Open(&report);
+  if (!format.ReadMetadata(metadata, &report)) {
+    UseFallbackExtrinsics(options, format.MissingExtrinsics(report), metadata, &report);
+  }
+  const double period_s =
+      metadata->lidar_rate_hz > 0.0 ? 1.0 / metadata->lidar_rate_hz : options.default_scan_period_s;
+  format.Stream(*metadata, period_s, sink, truth, &report);
+  FinishReport(format.NoScansError(report), &report);
+  return report;
+}
 
 }  // namespace harness::internal

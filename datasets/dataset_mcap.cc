@@ -68,7 +68,7 @@ class McapOutput {
           file_.BeginMessage(ChannelOf<M>(topic), Sequence(msg), ns, ns);
       mcap::EncodeCdr(msg, out);
       file_.EndMessage();
-    } catch (const DatasetError&) {
+    } catch (const glio::InputError&) {
       failed_ = true;
       throw;
     }
@@ -77,7 +77,7 @@ class McapOutput {
   void Close() {
     try {
       file_.Close();
-    } catch (const DatasetError&) {
+    } catch (const glio::InputError&) {
       failed_ = true;
       throw;
     }
@@ -157,25 +157,25 @@ class McapSource {
   }
 
  private:
-  // The channel's type as "pkg/Type"; DatasetError when a type the reader decodes is not ROS 2.
+  // The channel's type as "pkg/Type"; glio::InputError when a type the reader decodes is not ROS 2.
   std::string CheckedType(const mcap::Channel& channel) const {
     const auto it = file_.schemas().find(channel.schema_id);
     if (it == file_.schemas().end()) {
       if (channel.schema_id == 0) return "(no schema)";
-      throw DatasetError(fmt::format("{}: Channel {} ({}): schema {} is not in the summary", path_,
-                                     channel.id, channel.topic, channel.schema_id));
+      throw glio::InputError(fmt::format("{}: Channel {} ({}): schema {} is not in the summary",
+                                         path_, channel.id, channel.topic, channel.schema_id));
     }
     const mcap::Schema& schema = it->second;
     const std::string type = mcap::RosTypeName(schema.name);
     if (!DecodedTypes().count(type)) return type;
     if (schema.encoding != "ros2msg" && schema.encoding != "ros2idl") {
-      throw DatasetError(fmt::format(
+      throw glio::InputError(fmt::format(
           "{}: Schema {} '{}' (channel {}) has encoding '{}': expected 'ros2msg' or 'ros2idl' "
           "(a ROS 2 schema)",
           path_, schema.id, schema.name, channel.topic, schema.encoding));
     }
     if (channel.message_encoding != "cdr") {
-      throw DatasetError(
+      throw glio::InputError(
           fmt::format("{}: Channel {} ({}) has message encoding '{}': expected 'cdr' (ROS 2)",
                       path_, channel.id, channel.topic, channel.message_encoding));
     }
@@ -214,7 +214,7 @@ ReadReport ReadMcap(const std::string& path,
     McapSource source(path);
     return ReadRosRecording(source, path, DatasetFormat::kMcap, options, sink, metadata, truth);
   } catch (const std::bad_alloc&) {
-    throw DatasetError(fmt::format("{}: corrupt record sizes: truncated MCAP file?", path));
+    throw glio::InputError(fmt::format("{}: corrupt record sizes: truncated MCAP file?", path));
   }
 }
 

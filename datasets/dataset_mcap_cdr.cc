@@ -73,7 +73,7 @@ class CdrReader {
   CdrReader(const std::uint8_t* data, std::size_t size, const std::string& where)
       : data_(data), size_(size), where_(where) {
     if (size < 4 || data[0] != 0x00 || data[1] != 0x01) {
-      throw DatasetError(fmt::format(
+      throw glio::InputError(fmt::format(
           "{}: CDR encapsulation {}: expected 00 01 (little-endian CDR, a ROS 2 message)", where,
           size < 2 ? std::string("missing") : fmt::format("{:02x} {:02x}", data[0], data[1])));
     }
@@ -136,7 +136,7 @@ class CdrReader {
     return p;
   }
   [[noreturn]] void Fail(std::uint64_t n) const {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: CDR data of {} bytes ends at byte {}: expected {} more "
                     "bytes (truncated message or another type)",
                     where_, size_, pos_, n));

@@ -22,7 +22,7 @@ namespace harness::internal::mcap {
 template <class M>
 void EncodeCdr(const M& msg, std::vector<std::uint8_t>* out);
 
-// Decodes a message; throws DatasetError "<where>: <what was expected>" for data that is not a
+// Decodes a message; throws glio::InputError "<where>: <what was expected>" for data that is not a
 // little-endian CDR encoding of M.
 template <class M>
 void DecodeCdr(const std::uint8_t* data, std::size_t size, const std::string& where, M* msg);

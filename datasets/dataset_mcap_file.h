@@ -7,7 +7,7 @@
 // Summary Offset per group; Footer (CRC32 of the summary); Magic. One chunk is held in memory.
 //
 // Reading checks both magics, the footer, the summary CRC and each chunk's CRC, and reads one
-// chunk at a time through the chunk indexes. Every malformed input is a DatasetError naming the
+// chunk at a time through the chunk indexes. Every malformed input is a glio::InputError naming the
 // file, the byte offset and record, and what was expected.
 #pragma once
 
@@ -47,7 +47,7 @@ struct ChunkIndex {
 
 class FileWriter {
  public:
-  // Throws DatasetError when the file cannot be created.
+  // Throws glio::InputError when the file cannot be created.
   FileWriter(const std::string& path, Compression compression, std::size_t chunk_bytes);
   ~FileWriter();
   FileWriter(const FileWriter&) = delete;
@@ -67,7 +67,7 @@ class FileWriter {
                                           std::uint64_t publish_time_ns);
   void EndMessage();
   void AddMetadata(const std::string& name, const std::map<std::string, std::string>& entries);
-  // Writes the last chunk, the summary and the footer. Throws DatasetError on I/O errors.
+  // Writes the last chunk, the summary and the footer. Throws glio::InputError on I/O errors.
   void Close();
 
  private:
@@ -107,7 +107,7 @@ struct MessageView {
 
 class FileReader {
  public:
-  // Opens the file and reads its summary; throws DatasetError for a bad or truncated file.
+  // Opens the file and reads its summary; throws glio::InputError for a bad or truncated file.
   explicit FileReader(const std::string& path);
   ~FileReader();
   FileReader(const FileReader&) = delete;

@@ -37,29 +37,30 @@ void FileReader::Open() {
   const std::string& path = path_;
   struct stat info {};
   if (fd_ < 0 || ::fstat(fd_, &info) != 0) {
-    throw DatasetError(fmt::format("{}: cannot open MCAP file: {}", path, std::strerror(errno)));
+    throw glio::InputError(
+        fmt::format("{}: cannot open MCAP file: {}", path, std::strerror(errno)));
   }
   size_ = static_cast<std::uint64_t>(info.st_size);
   const std::uint64_t min_size = 2 * sizeof(kMagic) + kRecordHeaderSize + kFooterContentSize;
   if (size_ >= sizeof(kMagic) &&
       std::memcmp(ReadAt(0, sizeof(kMagic), size_, "magic"), kMagic, sizeof(kMagic)) != 0) {
-    throw DatasetError(fmt::format("{}: offset 0: bad magic: expected {}", path, MagicText()));
+    throw glio::InputError(fmt::format("{}: offset 0: bad magic: expected {}", path, MagicText()));
   }
   if (size_ < min_size) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: truncated: {} bytes, expected at least {} (magic, footer, "
                     "magic)",
                     path, size_, min_size));
   }
   if (std::memcmp(ReadAt(size_ - 8, 8, size_, "magic"), kMagic, sizeof(kMagic)) != 0) {
-    throw DatasetError(fmt::format(
+    throw glio::InputError(fmt::format(
         "{}: offset {}: no closing magic: truncated or unfinished MCAP file (expected {} at the "
         "end; `mcap recover` can rebuild an unfinished recording)",
         path, size_ - 8, MagicText()));
   }
   const std::uint8_t* head = ReadAt(8, 1, size_, "Header");
   if (*head != kHeader) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: offset 8: expected a Header record, found {}", path, OpcodeName(*head)));
   }
   const std::uint64_t footer_at = size_ - 8 - kRecordHeaderSize - kFooterContentSize;
@@ -99,7 +100,7 @@ const std::uint8_t* FileReader::ReadAt(std::uint64_t offset,
                                        std::uint64_t limit,
                                        const char* what) {
   if (offset > limit || size > limit - offset) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: offset {}: {} of {} bytes runs past byte {}: truncated or "
                     "corrupt file",
                     path_, offset, what, size, limit));
@@ -110,9 +111,9 @@ const std::uint8_t* FileReader::ReadAt(std::uint64_t offset,
     const ssize_t n =
         ::pread(fd_, buffer_.data() + done, size - done, static_cast<off_t>(offset + done));
     if (n <= 0) {
-      throw DatasetError(fmt::format("{}: offset {}: cannot read {}: {}", path_, offset + done,
-                                     what,
-                                     n == 0 ? "unexpected end of file" : std::strerror(errno)));
+      throw glio::InputError(fmt::format("{}: offset {}: cannot read {}: {}", path_, offset + done,
+                                         what,
+                                         n == 0 ? "unexpected end of file" : std::strerror(errno)));
     }
     done += static_cast<std::size_t>(n);
   }
@@ -126,7 +127,7 @@ void FileReader::ReadSummary(std::uint64_t start, std::uint64_t footer_at, std::
   const std::vector<std::uint8_t> bytes(p, p + covered);
   const std::uint32_t actual = Crc32(0, bytes.data(), bytes.size());
   if (crc != 0 && crc != actual) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: offset {}: summary CRC 0x{:08x} does not match the stored "
                     "0x{:08x}: corrupt file",
                     path_, start, actual, crc));
@@ -166,7 +167,7 @@ void FileReader::CheckChunksDisjoint() const {
   std::sort(spans.begin(), spans.end());
   for (std::size_t i = 1; i < spans.size(); ++i) {
     if (spans[i].first - spans[i - 1].first < spans[i - 1].second) {
-      throw DatasetError(
+      throw glio::InputError(
           fmt::format("{}: offset {}: the Chunk Index records of the summary put "
                       "two chunks here: expected disjoint chunks",
                       path_, spans[i].first));

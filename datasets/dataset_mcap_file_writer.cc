@@ -36,7 +36,8 @@ FileWriter::FileWriter(const std::string& path, Compression compression, std::si
     : path_(path), compression_(compression), chunk_bytes_(chunk_bytes) {
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
-    throw DatasetError(fmt::format("{}: cannot create MCAP file: {}", path, std::strerror(errno)));
+    throw glio::InputError(
+        fmt::format("{}: cannot create MCAP file: {}", path, std::strerror(errno)));
   }
   std::vector<std::uint8_t> head(std::begin(kMagic), std::end(kMagic));
   ByteWriter w(&head);
@@ -46,7 +47,7 @@ FileWriter::FileWriter(const std::string& path, Compression compression, std::si
   w.EndRecord(begin);
   try {
     Out(head, &data_crc_);
-  } catch (const DatasetError&) {  // the destructor does not run for a constructor that throws
+  } catch (const glio::InputError&) {  // the destructor does not run for a constructor that throws
     std::fclose(file_);
     std::remove(path.c_str());
     throw;
@@ -62,7 +63,7 @@ FileWriter::~FileWriter() {
 void FileWriter::Out(const std::vector<std::uint8_t>& bytes, std::uint32_t* crc) {
   if (bytes.empty()) return;
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: write failed at offset {}: {}", path_, position_, std::strerror(errno)));
   }
   if (crc != nullptr) *crc = Crc32(*crc, bytes.data(), bytes.size());
@@ -194,7 +195,7 @@ void FileWriter::Close() {
   Out(end, nullptr);
   WriteSummary();
   if (std::fflush(file_) != 0 || std::ferror(file_) != 0) {
-    throw DatasetError(fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
+    throw glio::InputError(fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
   }
   closed_ = true;
 }

@@ -112,12 +112,12 @@ std::vector<std::uint8_t> Compress(Compression compression, const std::vector<st
     prefs.frameInfo.contentSize = in.size();
     out.resize(LZ4F_compressFrameBound(in.size(), &prefs));
     const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), in.data(), in.size(), &prefs);
-    if (LZ4F_isError(n)) throw DatasetError(fmt::format("lz4: {}", LZ4F_getErrorName(n)));
+    if (LZ4F_isError(n)) throw glio::InputError(fmt::format("lz4: {}", LZ4F_getErrorName(n)));
     out.resize(n);
   } else if (compression == Compression::kZstd) {
     out.resize(ZSTD_compressBound(in.size()));
     const std::size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 3);
-    if (ZSTD_isError(n)) throw DatasetError(fmt::format("zstd: {}", ZSTD_getErrorName(n)));
+    if (ZSTD_isError(n)) throw glio::InputError(fmt::format("zstd: {}", ZSTD_getErrorName(n)));
     out.resize(n);
   } else {
     out = in;
@@ -230,7 +230,7 @@ void ByteWriter::EndLength(std::size_t begin) {
 }
 
 void ByteReader::Fail(const std::string& what) const {
-  throw DatasetError(
+  throw glio::InputError(
       fmt::format("{}: offset {}: {} record: {}", *path_, offset_, OpcodeName(opcode_), what));
 }
 

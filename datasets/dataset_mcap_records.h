@@ -83,7 +83,7 @@ class ByteWriter {
 };
 
 // Bounds-checked little-endian reading of one record's content. A read past the end throws
-// DatasetError naming the file, the record's offset and kind, and the bytes expected.
+// glio::InputError naming the file, the record's offset and kind, and the bytes expected.
 class ByteReader {
  public:
   ByteReader(const std::uint8_t* data,
@@ -105,7 +105,7 @@ class ByteReader {
   // The rest of the record.
   const std::uint8_t* Rest(std::size_t* size) { return Take(size_ - pos_, size); }
   std::size_t remaining() const { return size_ - pos_; }
-  // Throws DatasetError "<path>: offset <offset>: <record> record: <what>".
+  // Throws glio::InputError "<path>: offset <offset>: <record> record: <what>".
   [[noreturn]] void Fail(const std::string& what) const;
 
  private:

@@ -88,18 +88,18 @@ bool DecodeCloud(const sensor_msgs::PointCloud2& msg,
   const auto* fy = FindField(msg, {"y"});
   const auto* fz = FindField(msg, {"z"});
   if (fx == nullptr || fy == nullptr || fz == nullptr) {
-    throw DatasetError(fmt::format("{}: PointCloud2 has no x/y/z fields", where));
+    throw glio::InputError(fmt::format("{}: PointCloud2 has no x/y/z fields", where));
   }
   const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
   if (msg.is_bigendian || msg.point_step == 0 || msg.data.size() < n * msg.point_step) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: PointCloud2 data is shorter than width*height*point_step "
                     "or big-endian",
                     where));
   }
   for (const auto* f : {fx, fy, fz}) {
     if (SizeOf(f->datatype) == 0 || f->offset + SizeOf(f->datatype) > msg.point_step) {
-      throw DatasetError(
+      throw glio::InputError(
           fmt::format("{}: PointCloud2 field {} has an invalid type or offset", where, f->name));
     }
   }
@@ -143,7 +143,7 @@ bool DecodeCloud(const sensor_msgs::PointCloud2& msg,
   if (!(lo <= hi)) return false;
   const auto detected = DetectPointTime(ft->name, ft->datatype, lo, hi, cloud->t_start_s, period_s);
   if (!detected) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: per-point time field '{}' spans [{}, {}]: not a sweep of "
                     "< 1 s in s, us or ns, relative or absolute",
                     where, ft->name, lo, hi));

@@ -45,8 +45,8 @@ std::string ChooseTopic(const std::map<std::string, TopicInfo>& topics,
   if (!override_topic.empty()) {
     auto it = topics.find(override_topic);
     if (it == topics.end() || !has_type(it->second)) {
-      throw DatasetError(fmt::format("{}: --{}-topic {}: no such topic of type {}", path, what,
-                                     override_topic, types.front()));
+      throw glio::InputError(fmt::format("{}: --{}-topic {}: no such topic of type {}", path, what,
+                                         override_topic, types.front()));
     }
     return override_topic;
   }
@@ -150,7 +150,7 @@ void ChooseTopics(const std::map<std::string, TopicInfo>& topics,
   if (report->lidar_topic.empty()) {
     std::string found;
     for (const auto& [name, info] : topics) found += fmt::format(" {} ({})", name, info.datatype);
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("{}: no LiDAR topic (sensor_msgs/PointCloud2) in the {}; topics:{}", path,
                     ToString(report->format), found.empty() ? " none" : found));
   }
@@ -211,7 +211,7 @@ bool FixFromRos(const sensor_msgs::NavSatFix& msg,
   for (int i = 0; i < 9; ++i) f->position_cov_enu_m2(i / 3, i % 3) = msg.position_covariance[i];
   const std::string impossible = ImpossibleGnss(*f);
   if (!impossible.empty()) {
-    throw DatasetError(fmt::format("{} (stamp {:.9f} s): {}", where, f->t_s, impossible));
+    throw glio::InputError(fmt::format("{} (stamp {:.9f} s): {}", where, f->t_s, impossible));
   }
   ++report->num_gnss;
   return true;
@@ -225,18 +225,6 @@ void TruthFromRos(const geometry_msgs::Pose& p, double t_s, reports::Trajectory*
   }
   // Trajectory::Push normalises: the stored quaternion gives back the recorded one.
   truth->Push(t_s, Eigen::Vector3d(p.position.x, p.position.y, p.position.z), q);
-}
-
-void FinishReport(const std::string& path, std::size_t exact_used, ReadReport* report) {
-  report->exact_stamps = exact_used;
-  if (report->point_time_convention.empty()) {
-    report->point_time_convention = "none (per-point time from azimuth)";
-  }
-  if (report->num_scans == 0) {
-    throw DatasetError(
-        fmt::format("{}: LiDAR topic {} has no usable scans", path, report->lidar_topic));
-  }
-  SummarizeWarnings(report);
 }
 
 }  // namespace harness::internal

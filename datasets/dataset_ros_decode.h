@@ -50,7 +50,7 @@ struct TopicInfo {
 };
 
 // Chooses the LiDAR, IMU, GNSS and truth topics by type (harness/dataset.h, ReadOptions) into
-// `report` and `metadata->topics`; throws DatasetError when there is no LiDAR topic.
+// `report` and `metadata->topics`; throws glio::InputError when there is no LiDAR topic.
 void ChooseTopics(const std::map<std::string, TopicInfo>& topics,
                   const ReadOptions& options,
                   const std::string& path,
@@ -91,8 +91,5 @@ bool CloudFromRos(const sensor_msgs::PointCloud2& msg,
                   fusion::PointCloud* out);
 // Appends a finite truth pose (the stored quaternion, normalised by Trajectory::Push).
 void TruthFromRos(const geometry_msgs::Pose& pose, double t_s, reports::Trajectory* truth);
-
-// The report's last fields once the stream is read; throws DatasetError without usable scans.
-void FinishReport(const std::string& path, std::size_t exact_used, ReadReport* report);
 
 }  // namespace harness::internal

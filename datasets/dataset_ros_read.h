@@ -26,13 +26,12 @@
 
 namespace harness::internal {
 
-// Metadata: exact extrinsics from /glio/metadata, else /tf_static, else the caller's default;
-// frame ids as the sensor messages carry them.
+// Metadata: exact extrinsics from /glio/metadata, else /tf_static (false: neither); frame ids as
+// the sensor messages carry them.
 template <class Source>
-void ReadRosMetadata(Source& source,
+bool ReadRosMetadata(Source& source,
                      const std::map<std::string, TopicInfo>& topics,
                      const std::string& path,
-                     const ReadOptions& options,
                      DatasetMetadata* metadata,
                      ReadReport* report) {
   const std::string meta_topic = metadata->topics.metadata;
@@ -74,10 +73,7 @@ void ReadRosMetadata(Source& source,
       report->extrinsics_source = "/tf_static";
     }
   }
-  if (!have_extrinsics) {
-    UseFallbackExtrinsics(options, fmt::format("no extrinsics in the {}", ToString(report->format)),
-                          metadata, report);
-  }
+  return have_extrinsics;
 }
 
 // The exact stamps of the streams a `glio record` recording carries, by topic.
@@ -95,37 +91,58 @@ std::map<std::string, ExactStamps> ReadExactStamps(Source& source,
   return exact;
 }
 
+// A ROS recording as the Format of ReadInPhases (dataset_internal.h).
 template <class Source>
-ReadReport ReadRosRecording(Source& source,
-                            const std::string& path,
-                            DatasetFormat format,
-                            const ReadOptions& options,
-                            const MessageSink& sink,
-                            DatasetMetadata* metadata,
-                            reports::Trajectory* truth) {
-  ReadReport report;
-  report.format = format;
-  const std::map<std::string, TopicInfo> topics = source.Topics();
-  ChooseTopics(topics, options, path, metadata, &report);
-  ReadRosMetadata(source, topics, path, options, metadata, &report);
-  const double period_s =
-      metadata->lidar_rate_hz > 0.0 ? 1.0 / metadata->lidar_rate_hz : options.default_scan_period_s;
-  std::map<std::string, ExactStamps> exact = ReadExactStamps(source, topics);
-  ExactStamps& exact_lidar = exact[report.lidar_topic];
-  ExactStamps& exact_imu = exact[report.imu_topic];
-  ExactStamps& exact_gnss = exact[report.gnss_topic];
-  ExactStamps& exact_truth = exact[report.truth_topic];
-  StreamState state;
-  state.scans_total = topics.at(report.lidar_topic).count;
+class RosRecording {
+ public:
+  RosRecording(Source* source, const std::string& path, const ReadOptions& options)
+      : source_(*source), path_(path), options_(options) {}
 
+  void Open(ReadReport*) { topics_ = source_.Topics(); }
+  bool ReadMetadata(DatasetMetadata* metadata, ReadReport* report) {
+    ChooseTopics(topics_, options_, path_, metadata, report);
+    return ReadRosMetadata(source_, topics_, path_, metadata, report);
+  }
+  std::string MissingExtrinsics(const ReadReport& report) const {
+    return fmt::format("no extrinsics in the {}", ToString(report.format));
+  }
   // The sensor stream and the truth, in time order.
-  std::vector<std::string> stream_topics = {report.lidar_topic};
-  if (!report.imu_topic.empty()) stream_topics.push_back(report.imu_topic);
-  if (!report.gnss_topic.empty()) stream_topics.push_back(report.gnss_topic);
-  const bool read_truth = truth != nullptr && !report.truth_topic.empty();
-  if (read_truth) stream_topics.push_back(report.truth_topic);
-  source.Visit(stream_topics, [&](const std::string& topic, const auto& mi) {
-    if (topic == report.truth_topic) {
+  void Stream(const DatasetMetadata&,
+              double period_s,
+              const MessageSink& sink,
+              reports::Trajectory* truth,
+              ReadReport* report);
+  std::string NoScansError(const ReadReport& report) const {
+    return fmt::format("{}: LiDAR topic {} has no usable scans", path_, report.lidar_topic);
+  }
+
+ private:
+  Source& source_;
+  std::string path_;
+  const ReadOptions& options_;
+  std::map<std::string, TopicInfo> topics_;
+};
+
+template <class Source>
+void RosRecording<Source>::Stream(const DatasetMetadata&,
+                                  double period_s,
+                                  const MessageSink& sink,
+                                  reports::Trajectory* truth,
+                                  ReadReport* report) {
+  std::map<std::string, ExactStamps> exact = ReadExactStamps(source_, topics_);
+  ExactStamps& exact_lidar = exact[report->lidar_topic];
+  ExactStamps& exact_imu = exact[report->imu_topic];
+  ExactStamps& exact_gnss = exact[report->gnss_topic];
+  ExactStamps& exact_truth = exact[report->truth_topic];
+  StreamState state;
+  state.scans_total = topics_.at(report->lidar_topic).count;
+  std::vector<std::string> stream_topics = {report->lidar_topic};
+  if (!report->imu_topic.empty()) stream_topics.push_back(report->imu_topic);
+  if (!report->gnss_topic.empty()) stream_topics.push_back(report->gnss_topic);
+  const bool read_truth = truth != nullptr && !report->truth_topic.empty();
+  if (read_truth) stream_topics.push_back(report->truth_topic);
+  source_.Visit(stream_topics, [&](const std::string& topic, const auto& mi) {
+    if (topic == report->truth_topic) {
       if (auto odom = mi.template instantiate<nav_msgs::Odometry>()) {
         TruthFromRos(odom->pose.pose, exact_truth.Take(odom->header.stamp), truth);
       } else if (auto ps = mi.template instantiate<geometry_msgs::PoseStamped>()) {
@@ -134,29 +151,39 @@ ReadReport ReadRosRecording(Source& source,
       return true;
     }
     ++state.index;
-    const auto where = [&] { return fmt::format("{}: {} message {}", path, topic, state.index); };
-    if (topic == report.imu_topic) {
+    const auto where = [&] { return fmt::format("{}: {} message {}", path_, topic, state.index); };
+    if (topic == report->imu_topic) {
       fusion::ImuSample s;
       auto msg = mi.template instantiate<sensor_msgs::Imu>();
-      if (msg && ImuFromRos(*msg, &exact_imu, &state, &report, &s)) sink(s);
-    } else if (topic == report.gnss_topic) {
+      if (msg && ImuFromRos(*msg, &exact_imu, &state, report, &s)) sink(s);
+    } else if (topic == report->gnss_topic) {
       fusion::GnssFix f;
       auto msg = mi.template instantiate<sensor_msgs::NavSatFix>();
-      if (msg && FixFromRos(*msg, &exact_gnss, &state, where(), &report, &f)) sink(f);
+      if (msg && FixFromRos(*msg, &exact_gnss, &state, where(), report, &f)) sink(f);
     } else {
       fusion::PointCloud cloud;
       auto msg = mi.template instantiate<sensor_msgs::PointCloud2>();
       if (msg &&
-          CloudFromRos(*msg, &exact_lidar, &state, where(), period_s, options, &report, &cloud)) {
+          CloudFromRos(*msg, &exact_lidar, &state, where(), period_s, options_, report, &cloud)) {
         sink(cloud);
       }
     }
     return true;
   });
-  if (read_truth) report.num_truth = truth->size();
-  FinishReport(path, exact_lidar.used + exact_imu.used + exact_gnss.used + exact_truth.used,
-               &report);
-  return report;
+  if (read_truth) report->num_truth = truth->size();
+  report->exact_stamps = exact_lidar.used + exact_imu.used + exact_gnss.used + exact_truth.used;
+}
+
+template <class Source>
+ReadReport ReadRosRecording(Source& source,
+                            const std::string& path,
+                            DatasetFormat format,
+                            const ReadOptions& options,
+                            const MessageSink& sink,
+                            DatasetMetadata* metadata,
+                            reports::Trajectory* truth) {
+  RosRecording<Source> recording(&source, path, options);
+  return ReadInPhases(recording, format, options, sink, metadata, truth);
 }
 
 }  // namespace harness::internal

@@ -47,7 +47,7 @@ class RosWriter : public FormatWriter {
     if (closed_ || output_.failed()) return;
     try {
       Close();
-    } catch (const DatasetError&) {
+    } catch (const glio::InputError&) {
       // A destructor must not throw; the output drops the partial file.
     }
   }
@@ -80,7 +80,7 @@ class RosWriter : public FormatWriter {
 
   void Close() override {
     if (output_.failed()) {
-      throw DatasetError(fmt::format("{}: not closed after a failed write", path_));
+      throw glio::InputError(fmt::format("{}: not closed after a failed write", path_));
     }
     closed_ = true;
     WriteStatic(std::max<std::int64_t>(1, last_record_ns_ + 1));

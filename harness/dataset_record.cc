@@ -1,11 +1,11 @@
 #include "harness/dataset_record.h"
 
 #include <optional>
+#include <variant>
 
 #include "harness/faults.h"
-#include "harness/loop.h"
+#include "harness/simulation.h"
 #include "sim/simulator.h"
-#include "worlds/generate.h"
 
 namespace harness {
 
@@ -24,33 +24,31 @@ RecordSummary RecordScenario(
     DatasetWriter* writer,
     const std::function<void(double sim_t_s, std::size_t scans)>& on_progress) {
   // The world and simulator exactly as RunLoop builds them.
-  const worlds::World world = worlds::GenerateWorld(scenario.world, scenario.route, scenario.seed);
-  const sim::SimSetup setup = MakeSimSetup(scenario);
-  const sim::SimModel model(world, setup);
-  sim::SimState state = sim::MakeSimState(model);
+  Simulation simulation = MakeSimulation(scenario);
   RecordSummary summary;
   double last_progress_t = -1.0;
   FaultInjector injector(scenario.faults, scenario.seed);  // as the loop feeds the cores
-  const auto write = [&](const sim::Message& message) {
-    const sim::Message* msg = &message;
-    if (const auto* imu = std::get_if<fusion::ImuSample>(&msg->data)) {
-      writer->Write(*imu);
-    } else if (const auto* cloud = std::get_if<fusion::PointCloud>(&msg->data)) {
-      writer->Write(*cloud);
-      ++summary.scans;
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&msg->data)) {
-      writer->Write(*fix);
-    } else if (const auto* truth = std::get_if<sim::TruthSample>(&msg->data)) {
+  const auto write = [&](const sim::Message& msg) {
+    summary.sim_s = msg.t_s;
+    if (const feed::SensorMessage* sensor = sim::Sensor(msg)) {
+      writer->Write(*sensor);
+      if (const auto* cloud = std::get_if<fusion::PointCloud>(sensor)) {
+        ++summary.scans;
+        summary.points += cloud->size();
+      }
+      if (std::holds_alternative<fusion::ImuSample>(*sensor)) ++summary.imu;
+      if (std::holds_alternative<fusion::GnssFix>(*sensor)) ++summary.gnss;
+    } else if (const auto* truth = sim::Get<sim::TruthSample>(msg)) {
       writer->WriteTruth({truth->t_s, truth->T_world_body});
       ++summary.truth;
     }
-    if (on_progress && msg->t_s - last_progress_t >= 0.5) {
-      last_progress_t = msg->t_s;
-      on_progress(msg->t_s, summary.scans);
+    if (on_progress && msg.t_s - last_progress_t >= 0.5) {
+      last_progress_t = msg.t_s;
+      on_progress(msg.t_s, summary.scans);
     }
   };
   std::vector<sim::Message> batch;
-  while (std::optional<sim::Message> msg = sim::Next(model, &state)) {
+  while (std::optional<sim::Message> msg = sim::Next(*simulation.model, &simulation.state)) {
     batch.clear();
     injector.Push(*msg, &batch);
     for (const sim::Message& m : batch) write(m);

@@ -17,13 +17,17 @@ DatasetMetadata RecordMetadata(const Scenario& scenario, CloudLayout layout);
 
 struct RecordSummary {
   std::size_t messages = 0;  // IMU, GNSS and scans
+  std::size_t imu = 0;
+  std::size_t gnss = 0;
   std::size_t scans = 0;
+  std::size_t points = 0;  // of all scans
   std::size_t truth = 0;
+  double sim_s = 0.0;  // publish time of the last message
 };
 
 // Simulates the scenario and writes every sensor message and truth sample to `writer`, then
 // closes it. `on_progress` (may be empty) gets the sim time and the scans written so far.
-// Throws DatasetError when writing fails.
+// Throws glio::InputError when writing fails.
 RecordSummary RecordScenario(
     const Scenario& scenario,
     DatasetWriter* writer,

@@ -115,13 +115,10 @@ void AddInjectionReport(const std::vector<InjectedFault>& injected,
                         const std::vector<int>& detected,
                         const std::vector<reports::ErrorRow>& errors,
                         const std::string& mode,
+                        fusion::Mode m,
                         nlohmann::ordered_json* faults_json,
                         std::vector<std::string>* failed) {
   if (injected.empty()) return;
-  fusion::Mode m = fusion::Mode::kGlio;
-  if (mode == "lio") m = fusion::Mode::kLio;
-  if (mode == "lo") m = fusion::Mode::kLo;
-  if (mode == "gnss") m = fusion::Mode::kGnss;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   int total_injected = 0, total_detected = 0;
   for (std::size_t i = 0; i < injected.size(); ++i) {

@@ -59,11 +59,13 @@ FaultScore ScoreFault(const FaultConfig& fault,
                       const std::string& mode);
 
 // The report.json block of one mode: faults.injected (one object per fault) and
-// faults.injection (totals); appends the missed per-fault bounds to `failed`.
+// faults.injection (totals); appends the missed per-fault bounds to `failed`. `mode` names the
+// mode's rows in `errors`; `core_mode` is its GLIO core's mode (which sensors it reads).
 void AddInjectionReport(const std::vector<InjectedFault>& injected,
                         const std::vector<int>& detected,
                         const std::vector<reports::ErrorRow>& errors,
                         const std::string& mode,
+                        fusion::Mode core_mode,
                         nlohmann::ordered_json* faults_json,
                         std::vector<std::string>* failed);
 

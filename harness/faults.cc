@@ -28,9 +28,9 @@ constexpr double kFixedSigmaH_m = 0.02;
 constexpr double kFixedSigmaV_m = 0.04;
 
 int SensorOf(const sim::Message& m) {
-  if (std::holds_alternative<fusion::ImuSample>(m.data)) return 0;
-  if (std::holds_alternative<fusion::GnssFix>(m.data)) return 1;
-  if (std::holds_alternative<fusion::PointCloud>(m.data)) return 2;
+  if (sim::Get<fusion::ImuSample>(m) != nullptr) return 0;
+  if (sim::Get<fusion::GnssFix>(m) != nullptr) return 1;
+  if (sim::Get<fusion::PointCloud>(m) != nullptr) return 2;
   return -1;
 }
 
@@ -176,13 +176,100 @@ void FaultInjector::Log(double t_s, int fault, const char* action) {
   events_.push_back({t_s, fault, action});
 }
 
+// What fault `fault` does to message *m of `sensor` (its `counter`-th): alters it in place, or
+// marks it dropped, duplicated or held in `actions`; logs what it did.
+void FaultInjector::Apply(
+    int fault, int sensor, std::uint64_t counter, sim::Message* m, Actions* actions) {
+  const FaultConfig& f = faults_[static_cast<std::size_t>(fault)];
+  const int i = fault;
+  const bool on_sensor = SensorIndex(f.sensor) == sensor;
+  switch (f.kind) {
+    case FaultKind::kGnssJump:
+    case FaultKind::kGnssFalseFix:
+      if (auto* fix = sim::Get<fusion::GnssFix>(m);
+          fix && fix->status != fusion::GnssStatus::kNone) {
+        const Eigen::Vector3d enu = OffsetEnu(f);
+        ShiftFix(enu, fix);
+        pending_truth_t_s_ = fix->t_s;
+        pending_truth_offset_enu_m_ = enu;
+        pending_truth_fixed_ = f.kind == FaultKind::kGnssFalseFix;
+        if (pending_truth_fixed_) {
+          fix->status = fusion::GnssStatus::kFixed;
+          fix->position_cov_enu_m2 =
+              Eigen::Vector3d(kFixedSigmaH_m * kFixedSigmaH_m, kFixedSigmaH_m * kFixedSigmaH_m,
+                              kFixedSigmaV_m * kFixedSigmaV_m)
+                  .asDiagonal();
+        }
+        Log(m->t_s, i, pending_truth_fixed_ ? "false fix" : "offset");
+      }
+      break;
+    case FaultKind::kImuGap:
+      if (sensor == 0) {
+        actions->drop = true;
+        Log(m->t_s, i, "dropped");
+      }
+      break;
+    case FaultKind::kImuSpike:
+      if (auto* imu = sim::Get<fusion::ImuSample>(m)) {
+        imu->accel_mps2.x() += f.spike_accel_mps2;
+        Log(m->t_s, i, "spike");
+      }
+      break;
+    case FaultKind::kImuSaturation:
+      if (auto* imu = sim::Get<fusion::ImuSample>(m)) {
+        const bool a = Clip(f.saturation_accel_mps2, &imu->accel_mps2);
+        const bool g = Clip(f.saturation_gyro_radps, &imu->gyro_radps);
+        if (a || g) Log(m->t_s, i, "clipped");
+      }
+      break;
+    case FaultKind::kLidarBlackout:
+      if (sensor == 2) {
+        actions->drop = true;
+        Log(m->t_s, i, "dropped");
+      }
+      break;
+    case FaultKind::kLidarPartial:
+      if (auto* cloud = sim::Get<fusion::PointCloud>(m)) {
+        if (RemoveSector(f.sector_start_deg, f.sector_width_deg, cloud)) {
+          Log(m->t_s, i, "sector removed");
+        }
+      }
+      break;
+    case FaultKind::kClockJump:
+      if (!on_sensor) break;
+      if (auto* imu = sim::Get<fusion::ImuSample>(m)) imu->t_s += f.jump_s;
+      if (auto* fix = sim::Get<fusion::GnssFix>(m)) fix->t_s += f.jump_s;
+      if (auto* cloud = sim::Get<fusion::PointCloud>(m)) cloud->t_start_s += f.jump_s;
+      Log(m->t_s, i, "stamp shifted");
+      break;
+    case FaultKind::kMessageDrop:
+      if (on_sensor && Draw(i, counter)) {
+        actions->drop = true;
+        Log(m->t_s, i, "dropped");
+      }
+      break;
+    case FaultKind::kMessageDuplicate:
+      if (on_sensor && Draw(i, counter)) {
+        actions->duplicate = true;
+        Log(m->t_s, i, "duplicated");
+      }
+      break;
+    case FaultKind::kMessageReorder:
+      if (on_sensor && Draw(i, counter)) {
+        actions->hold = true;
+        Log(m->t_s, i, "held behind the next");
+      }
+      break;
+  }
+}
+
 void FaultInjector::Push(const sim::Message& message, std::vector<sim::Message>* out) {
   const int sensor = SensorOf(message);
   if (sensor < 0) {
     // The GNSS truth of a fix that was offset: the reported error includes the injected offset,
     // so plots of the reported fixes show where the faulty fix was.
     sim::Message m = message;
-    if (auto* gt = std::get_if<sim::GnssTruth>(&m.data); gt && gt->t_s == pending_truth_t_s_) {
+    if (auto* gt = sim::Get<sim::GnssTruth>(&m); gt && gt->t_s == pending_truth_t_s_) {
       gt->error_enu_m += pending_truth_offset_enu_m_;
       if (pending_truth_fixed_) gt->state = fusion::GnssStatus::kFixed;
     }
@@ -191,91 +278,12 @@ void FaultInjector::Push(const sim::Message& message, std::vector<sim::Message>*
   }
   const std::uint64_t counter = counter_[sensor]++;
   sim::Message m = message;
-  bool drop = false, duplicate = false, hold = false;
+  Actions actions;
   for (std::size_t k = 0; k < faults_.size(); ++k) {
-    const FaultConfig& f = faults_[k];
-    const int i = static_cast<int>(k);
-    if (!Active(f, m.t_s)) continue;
-    const bool on_sensor = SensorIndex(f.sensor) == sensor;
-    switch (f.kind) {
-      case FaultKind::kGnssJump:
-      case FaultKind::kGnssFalseFix:
-        if (auto* fix = std::get_if<fusion::GnssFix>(&m.data);
-            fix && fix->status != fusion::GnssStatus::kNone) {
-          const Eigen::Vector3d enu = OffsetEnu(f);
-          ShiftFix(enu, fix);
-          pending_truth_t_s_ = fix->t_s;
-          pending_truth_offset_enu_m_ = enu;
-          pending_truth_fixed_ = f.kind == FaultKind::kGnssFalseFix;
-          if (pending_truth_fixed_) {
-            fix->status = fusion::GnssStatus::kFixed;
-            fix->position_cov_enu_m2 =
-                Eigen::Vector3d(kFixedSigmaH_m * kFixedSigmaH_m, kFixedSigmaH_m * kFixedSigmaH_m,
-                                kFixedSigmaV_m * kFixedSigmaV_m)
-                    .asDiagonal();
-          }
-          Log(m.t_s, i, pending_truth_fixed_ ? "false fix" : "offset");
-        }
-        break;
-      case FaultKind::kImuGap:
-        if (sensor == 0) {
-          drop = true;
-          Log(m.t_s, i, "dropped");
-        }
-        break;
-      case FaultKind::kImuSpike:
-        if (auto* imu = std::get_if<fusion::ImuSample>(&m.data)) {
-          imu->accel_mps2.x() += f.spike_accel_mps2;
-          Log(m.t_s, i, "spike");
-        }
-        break;
-      case FaultKind::kImuSaturation:
-        if (auto* imu = std::get_if<fusion::ImuSample>(&m.data)) {
-          const bool a = Clip(f.saturation_accel_mps2, &imu->accel_mps2);
-          const bool g = Clip(f.saturation_gyro_radps, &imu->gyro_radps);
-          if (a || g) Log(m.t_s, i, "clipped");
-        }
-        break;
-      case FaultKind::kLidarBlackout:
-        if (sensor == 2) {
-          drop = true;
-          Log(m.t_s, i, "dropped");
-        }
-        break;
-      case FaultKind::kLidarPartial:
-        if (auto* cloud = std::get_if<fusion::PointCloud>(&m.data)) {
-          if (RemoveSector(f.sector_start_deg, f.sector_width_deg, cloud)) {
-            Log(m.t_s, i, "sector removed");
-          }
-        }
-        break;
-      case FaultKind::kClockJump:
-        if (!on_sensor) break;
-        if (auto* imu = std::get_if<fusion::ImuSample>(&m.data)) imu->t_s += f.jump_s;
-        if (auto* fix = std::get_if<fusion::GnssFix>(&m.data)) fix->t_s += f.jump_s;
-        if (auto* cloud = std::get_if<fusion::PointCloud>(&m.data)) cloud->t_start_s += f.jump_s;
-        Log(m.t_s, i, "stamp shifted");
-        break;
-      case FaultKind::kMessageDrop:
-        if (on_sensor && Draw(i, counter)) {
-          drop = true;
-          Log(m.t_s, i, "dropped");
-        }
-        break;
-      case FaultKind::kMessageDuplicate:
-        if (on_sensor && Draw(i, counter)) {
-          duplicate = true;
-          Log(m.t_s, i, "duplicated");
-        }
-        break;
-      case FaultKind::kMessageReorder:
-        if (on_sensor && Draw(i, counter)) {
-          hold = true;
-          Log(m.t_s, i, "held behind the next");
-        }
-        break;
-    }
+    if (!Active(faults_[k], m.t_s)) continue;
+    Apply(static_cast<int>(k), sensor, counter, &m, &actions);
   }
+  const bool drop = actions.drop, duplicate = actions.duplicate, hold = actions.hold;
   if (drop) return;
   const auto held = std::find(held_sensor_.begin(), held_sensor_.end(), sensor);
   if (hold && held == held_sensor_.end()) {

@@ -55,7 +55,11 @@ class FaultInjector {
   std::vector<InjectedFault> Injected() const;
 
  private:
+  struct Actions {
+    bool drop = false, duplicate = false, hold = false;
+  };
   bool Active(const FaultConfig& f, double t_s) const;
+  void Apply(int fault, int sensor, std::uint64_t counter, sim::Message* m, Actions* actions);
   bool Draw(int fault, std::uint64_t counter) const;
   void Log(double t_s, int fault, const char* action);
 

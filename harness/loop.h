@@ -1,18 +1,20 @@
-// The simulation-in-the-loop: steps the simulator and feeds every message, in time order and
-// without look-ahead, to one fusion::Odometry per mode (simulate once, fuse N times: all modes
-// see the very same sensor data). Collects the ground truth, each mode's estimate, the GNSS
-// epochs with the core's health decisions and the per-scan records.
+// The simulation-in-the-loop: steps the simulator and feeds every sensor message (feed/feeder.h),
+// in time order and without look-ahead, to one fusion::Odometry per mode (simulate once, fuse N
+// times: all modes see the very same sensor data). Collects the ground truth, each mode's estimate,
+// the GNSS epochs with the core's health decisions and the per-scan records.
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "feed/estimator.h"
 #include "fusion/config.h"
 #include "fusion/odometry.h"
-#include "harness/estimator.h"
 #include "harness/faults.h"
 #include "harness/scenario.h"
+#include "harness/simulation.h"
 #include "metrics/metrics_outages.h"
 #include "reports/csv_io.h"
 #include "reports/report_json.h"
@@ -22,8 +24,10 @@
 
 namespace harness {
 
-// Parses a mode name (glio | lio | lo); throws glio::InputError otherwise.
+// Parses a built-in mode name (glio | lio | lo | gnss); throws glio::InputError otherwise.
 fusion::Mode ParseMode(const std::string& name);
+// The built-in mode of that name; empty for any other name (an external estimator's).
+std::optional<fusion::Mode> FindMode(const std::string& name);
 
 // The fusion time of each processed scan, from the core's own stage timer (a scan that waited
 // for IMU data is timed in the call that processed it).
@@ -44,7 +48,8 @@ struct ModeRun {
   std::vector<double> scan_ms;        // ScanTimesMs(records)
   std::vector<int> faults_detected;   // per injected fault: the core's counts in its window
   double fusion_wall_s = 0.0;
-  bool built_in = true;  // a GLIO core (false: an in-process estimator of the user)
+  // The GLIO core's mode; empty for an in-process estimator of the user.
+  std::optional<fusion::Mode> core_mode;
 };
 
 struct LoopResult {
@@ -63,17 +68,14 @@ struct LoopResult {
 };
 
 struct LoopOptions {
-  std::vector<std::string> modes = {"glio"};
-  std::vector<InProcessEstimator> in_process;  // run after the modes, on the same messages
+  std::vector<fusion::Mode> modes = {fusion::Mode::kGlio};
+  std::vector<feed::InProcessEstimator> in_process;  // run after the modes, on the same messages
   // Called now and then with the sim time reached and the wall time so far.
   std::function<void(double sim_t_s, double wall_s)> on_progress;
 };
 
 // Builds the world and the simulator from the scenario and runs the loop to duration_s.
 LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options);
-
-// The setup of the simulator for a scenario.
-sim::SimSetup MakeSimSetup(const Scenario& scenario);
 
 // Anchors an estimate in the orchard frame by its first pose: T_orchard_world maps the first
 // estimated pose onto the truth at the same time (truth interpolated). Errors of the estimate

@@ -41,22 +41,22 @@ RunSamples SimulateRun(const Scenario& scenario, const worlds::World& world) {
   double last_t = 0.0;
   int still_sweeps = 0, sweep = 0;
   while (std::optional<sim::Message> msg = sim::Next(model, &state)) {
-    if (const auto* truth = std::get_if<sim::TruthSample>(&msg->data)) {
+    if (const auto* truth = sim::Get<sim::TruthSample>(*msg)) {
       const Eigen::Vector3d p = truth->T_world_body.translation();
       if (std::isfinite(last_p.x()) && truth->t_s > last_t) {
         speed_mps = (p - last_p).norm() / (truth->t_s - last_t);
       }
       last_p = p;
       last_t = truth->t_s;
-    } else if (const auto* imu = std::get_if<fusion::ImuSample>(&msg->data)) {
+    } else if (const auto* imu = sim::Get<fusion::ImuSample>(*msg)) {
       if (speed_mps > 0.5) out.vertical_accel_mps2.push_back(imu->accel_mps2.z());
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&msg->data)) {
+    } else if (const auto* fix = sim::Get<fusion::GnssFix>(*msg)) {
       if (fix->status != fusion::GnssStatus::kNone) {
         out.reported_sigma_h_m.emplace_back(fix->status, std::sqrt(fix->position_cov_enu_m2(0, 0)));
       }
-    } else if (const auto* gt = std::get_if<sim::GnssTruth>(&msg->data)) {
+    } else if (const auto* gt = sim::Get<sim::GnssTruth>(*msg)) {
       out.gnss.push_back(*gt);
-    } else if (const auto* cloud = std::get_if<fusion::PointCloud>(&msg->data)) {
+    } else if (const auto* cloud = sim::Get<fusion::PointCloud>(*msg)) {
       ++sweep;
       const bool still = speed_mps < 0.01 && msg->t_s < 3.0 && still_sweeps < 2;
       if (!still && sweep % 5 != 0) continue;  // every 5th sweep is enough for the depths

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/units.h"
+#include "feed/feeder.h"
 #include "harness/loop.h"
 #include "harness/run.h"
 #include "metrics/metrics.h"
@@ -91,7 +92,7 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
   if (!options.preset.empty()) {
     DatasetPreset preset{};
     if (!FindDatasetPreset(options.preset, &preset)) {
-      throw DatasetError(
+      throw glio::InputError(
           fmt::format("--preset {}: expected nclt, urbannav, m2dgr or orchard", options.preset));
     }
     // The preset's extrinsics are used only when the dataset carries none (no /glio/metadata,
@@ -104,45 +105,31 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
     result.metadata.lidar_rate_hz = preset.lidar_rate_hz;
   }
   // The reader fills the metadata (extrinsics) before the first message: build the core then.
-  std::unique_ptr<fusion::Odometry> odometry;
-  int accepted_before = 0;
+  std::unique_ptr<feed::OdometryEstimator> estimator;
+  feed::Feeder feeder;
   double first_t = std::numeric_limits<double>::infinity();
   double last_t = -first_t;
-  const auto feed = [&](const SensorMessage& m) {
-    if (!odometry)
-      odometry = std::make_unique<fusion::Odometry>(config, result.metadata.extrinsics);
+  const auto sink = [&](const SensorMessage& m) {
+    if (!estimator) {
+      estimator = std::make_unique<feed::OdometryEstimator>(config, result.metadata.extrinsics);
+      feeder.Add({estimator.get(), &result.gnss, &result.fusion_s, {}});
+    }
     first_t = std::min(first_t, MessageStamp(m));
     last_t = std::max(last_t, MessageArrival(m));
-    const Clock::time_point f0 = Clock::now();
-    if (const auto* imu = std::get_if<fusion::ImuSample>(&m)) {
-      odometry->AddImu(*imu);
-      result.fusion_s += Since(f0);
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&m)) {
-      odometry->AddGnss(*fix);
-      result.fusion_s += Since(f0);
-      GnssEpochRecord epoch;
-      epoch.t_s = fix->t_s;
-      epoch.status = fix->status;
-      epoch.clear_sats = fix->num_sats;
-      const int accepted = odometry->GnssCounts().accepted;
-      if (fusion::UsesGnss(config.mode)) epoch.accepted = accepted > accepted_before;
-      accepted_before = accepted;
-      result.gnss.push_back(epoch);
-    } else {
-      const auto& cloud = std::get<fusion::PointCloud>(m);
-      odometry->AddScan(cloud);
-      result.fusion_s += Since(f0);
-      result.scan_stamps_s.push_back(cloud.t_start_s);
+    feeder.Feed(m, MessageArrival(m));
+    if (const auto* cloud = std::get_if<fusion::PointCloud>(&m)) {
+      result.scan_stamps_s.push_back(cloud->t_start_s);
     }
   };
-  result.read = ReadDatasetTrajectory(options.dataset, read, feed, &result.metadata, &result.truth);
-  if (odometry) {
-    odometry->Flush();
-    result.records = odometry->Records();
+  result.read = ReadDatasetTrajectory(options.dataset, read, sink, &result.metadata, &result.truth);
+  if (estimator) {
+    estimator->Flush();
+    const fusion::Odometry& odometry = *estimator->Core();
+    result.records = odometry.Records();
     result.scan_ms = ScanTimesMs(result.records);
-    result.faults = odometry->Faults();
-    result.gnss_counts = odometry->GnssCounts();
-    for (const fusion::StampedPose& p : odometry->ScanPoses()) {
+    result.faults = odometry.Faults();
+    result.gnss_counts = odometry.GnssCounts();
+    for (const fusion::StampedPose& p : estimator->Poses()) {
       result.estimate_world.Push(p.t_s, p.T_world_body.translation(),
                                  Eigen::Quaterniond(p.T_world_body.linear()));
     }
@@ -156,7 +143,7 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
                                         const std::vector<double>& scan_stamps_s,
                                         const Eigen::Isometry3d& T_body_lidar) {
   std::ifstream in(path);
-  if (!in) throw DatasetError(fmt::format("--gt {}: cannot open the file", path));
+  if (!in) throw glio::InputError(fmt::format("--gt {}: cannot open the file", path));
   std::stringstream text;
   text << in.rdbuf();
   // The column count of the first data line decides: 8 TUM, 12 KITTI.
@@ -174,11 +161,11 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
     try {
       return reports::ParseTum(text.str(), path);
     } catch (const reports::FileFormatError& e) {
-      throw DatasetError(fmt::format("--gt {}", e.what()));
+      throw glio::InputError(fmt::format("--gt {}", e.what()));
     }
   }
   if (columns != 12) {
-    throw DatasetError(
+    throw glio::InputError(
         fmt::format("--gt {}: expected TUM (8 columns: t x y z qx qy qz qw) or "
                     "KITTI (12 numbers: 3x4 row major), got {} column(s)",
                     path, columns));
@@ -197,18 +184,18 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
       if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) {
-        throw DatasetError(
+        throw glio::InputError(
             fmt::format("--gt {}:{}: expected a finite number, got '{}'", path, number, cell));
       }
       v.push_back(x);
     }
     if (v.size() != 12) {
-      throw DatasetError(fmt::format("--gt {}:{}: expected 12 numbers (KITTI 3x4), got {}", path,
-                                     number, v.size()));
+      throw glio::InputError(fmt::format("--gt {}:{}: expected 12 numbers (KITTI 3x4), got {}",
+                                         path, number, v.size()));
     }
     if (scan >= scan_stamps_s.size()) {
-      throw DatasetError(fmt::format("--gt {}:{}: more KITTI poses than the dataset's {} scans",
-                                     path, number, scan_stamps_s.size()));
+      throw glio::InputError(fmt::format("--gt {}:{}: more KITTI poses than the dataset's {} scans",
+                                         path, number, scan_stamps_s.size()));
     }
     Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
     for (int k = 0; k < 12; ++k) P.matrix()(k / 4, k % 4) = v[static_cast<std::size_t>(k)];
@@ -216,8 +203,9 @@ reports::Trajectory ReadGroundTruthFile(const std::string& path,
     out.Push(scan_stamps_s[scan++], T.translation(), Eigen::Quaterniond(T.linear()));
   }
   if (scan != scan_stamps_s.size()) {
-    throw DatasetError(fmt::format("--gt {}: {} KITTI poses for {} scans (one per scan expected)",
-                                   path, scan, scan_stamps_s.size()));
+    throw glio::InputError(
+        fmt::format("--gt {}: {} KITTI poses for {} scans (one per scan expected)", path, scan,
+                    scan_stamps_s.size()));
   }
   return out;
 }

@@ -61,13 +61,13 @@ struct ReplayResult {
   double data_s = 0.0;    // time spanned by the dataset's messages
 };
 
-// Reads the dataset and runs one core with `config` (its mode included). Throws DatasetError on
+// Reads the dataset and runs one core with `config` (its mode included). Throws glio::InputError on
 // unusable input.
 ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& config);
 
 // Reads a --gt file: TUM ("t x y z qx qy qz qw", body poses) or KITTI (12 numbers per line, the
 // 3x4 T_lidar0_lidar of each scan, stamped with `scan_stamps_s` and turned into body poses
-// with T_body_lidar). The format is chosen by the column count. Throws DatasetError naming the
+// with T_body_lidar). The format is chosen by the column count. Throws glio::InputError naming the
 // file and line.
 reports::Trajectory ReadGroundTruthFile(const std::string& path,
                                         const std::vector<double>& scan_stamps_s,

@@ -38,7 +38,7 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
   inputs.scan_ms = run.scan_ms;
   inputs.wall_s = loop.wall_s;
   inputs.sim_s = loop.sim_s;
-  if (!run.built_in) {
+  if (!run.core_mode) {
     try {
       return ComputeRunMetrics(inputs, MetricsOptions{});
     } catch (const AlignmentError& e) {
@@ -51,8 +51,8 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
   RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
   FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
   // Injected faults beside what the core counted, with error and recovery per fault.
-  AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, &m.report.faults,
-                     failed_checks);
+  AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, *run.core_mode,
+                     &m.report.faults, failed_checks);
   return m;
 }
 
@@ -169,7 +169,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   // The loop, with a progress bar in sim seconds.
   Progress progress("run " + scenario.name, scenario.duration_s, "sim s");
   LoopOptions loop_options;
-  loop_options.modes = modes;
+  for (const std::string& name : modes) loop_options.modes.push_back(ParseMode(name));
   loop_options.in_process = options.in_process;
   // progress.txt ("sim_s_done sim_s_total"), about once a wall second, lets a sweep show the
   // progress within its running children; it is removed when the folder is written.
@@ -212,7 +212,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   report.expect = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
     auto& [mode, r] = report.runs[i];
-    if (!loop.modes[i].built_in) {  // the user's estimator: no thresholds of ours
+    if (!loop.modes[i].core_mode) {  // the user's estimator: no thresholds of ours
       r.passed = r.failure.empty();
       if (!r.passed) outcome.failed_checks.push_back(mode + ": " + r.failure);
       continue;

@@ -19,7 +19,8 @@ struct RunOptions {
   std::vector<std::string> modes;  // empty: the scenario's run.modes
   bool quiet = false;              // no progress bar and summary table
   bool images = true;              // scene.png (the OSMesa render) and the orchard underlay
-  std::vector<InProcessEstimator> in_process;  // the user's estimators, scored beside the modes
+  std::vector<feed::InProcessEstimator>
+      in_process;  // the user's estimators, scored beside the modes
 };
 
 struct RunOutcome {

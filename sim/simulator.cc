@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/pose_interpolation.h"
 #include "common/units.h"
 
 using glio::units::kDegToRad;
@@ -70,12 +71,10 @@ double Weight(const PhysicsSnapshot& a, const PhysicsSnapshot& b, double t_s) {
 }
 
 Eigen::Isometry3d Interpolate(const PhysicsSnapshot& a, const PhysicsSnapshot& b, double w) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = (1.0 - w) * a.T_world_body.translation() + w * b.T_world_body.translation();
-  const Eigen::Quaterniond qa(a.T_world_body.linear());
-  const Eigen::Quaterniond qb(b.T_world_body.linear());
-  T.linear() = qa.slerp(w, qb).normalized().toRotationMatrix();
-  return T;
+  return glio::InterpolatePose(
+      a.T_world_body.translation(), Eigen::Quaterniond(a.T_world_body.linear()),
+      b.T_world_body.translation(), Eigen::Quaterniond(b.T_world_body.linear()), w,
+      glio::SlerpResult::kNormalized);
 }
 
 double EventTime(const SimModel& model, const SimState& s, int e) {
@@ -181,6 +180,79 @@ Eigen::Isometry3d InterpolateBodyPose(const SimState& s, double t_s) {
   return Interpolate(a, b, Weight(a, b, t_s));
 }
 
+namespace {
+
+// A GNSS epoch measured at t: the fix and its truth, returned now or, with gnss.latency_s, held
+// until published.
+std::optional<Message> GnssEvent(const SimModel& model, SimState* s, double t, Message msg) {
+  const SimSetup& setup = model.setup();
+  const Eigen::Isometry3d& T_body_antenna = setup.extrinsics.T_body_antenna;
+  const Eigen::Vector3d antenna = InterpolateBodyPose(*s, t) * T_body_antenna.translation();
+  if (s->moving_scene) s->moving_scene->PoseTrees(TreeTilt(model, s, t), t, t);
+  const EmbreeScene& scene = s->moving_scene ? *s->moving_scene : *model.scene();
+  const GnssEpoch epoch =
+      SimulateGnssEpoch(*model.gnss(), scene, t, antenna, &s->gnss, &s->gnss_rng);
+  s->last_gnss_status = epoch.true_state;
+  s->last_clear_sats = epoch.clear_sats;
+  GnssTruth truth;
+  truth.t_s = t;
+  truth.antenna_world_m = antenna;
+  truth.state = epoch.true_state;
+  truth.clear_sats = epoch.clear_sats;
+  truth.above_mask_sats = epoch.above_mask_sats;
+  truth.pdop_clear = epoch.pdop_clear;
+  truth.error_enu_m = epoch.error_enu_m;
+  truth.false_fix = epoch.false_fix;
+  truth.false_fix_offset_enu_m = epoch.false_fix_offset_enu_m;
+  truth.nlos_sats = epoch.nlos_sats;
+  truth.nlos_error_enu_m = epoch.nlos_error_enu_m;
+  // Published latency_s after the measurement, stamped at reception or measurement.
+  const double published_s = t + setup.gnss.latency_s;
+  truth.fix_stamp_s = setup.gnss.latency_stamp == GnssStamp::kReception ? published_s : t;
+  truth.published_s = published_s;
+  fusion::GnssFix fix = epoch.fix;
+  fix.t_s = truth.fix_stamp_s;
+  msg.data = feed::SensorMessage(fix);
+  Message truth_msg;
+  truth_msg.data = truth;
+  ++s->gnss_k;
+  if (setup.gnss.latency_s > 0.0) {
+    msg.t_s = truth_msg.t_s = published_s;
+    s->delayed_gnss.emplace_back(std::move(msg), std::move(truth_msg));
+    return Next(model, s);
+  }
+  truth_msg.t_s = t;
+  s->pending.push_back(std::move(truth_msg));
+  return msg;
+}
+
+// LiDAR sweep k, published at t (its end).
+Message SweepEvent(const SimModel& model, SimState* s, Message msg) {
+  const SimSetup& setup = model.setup();
+  // Sweep k spans [k, k + 1) / rate; physics is already simulated up to its end.
+  const double t_start = static_cast<double>(s->sweep_k) / setup.lidar.rate_hz;
+  // The LiDAR's true mount (the core is told setup.extrinsics.T_body_lidar).
+  const Eigen::Isometry3d T_body_lidar = model.T_body_lidar_true();
+  const SimState& cs = *s;
+  const LidarPoseFn pose_at = [&cs, &T_body_lidar](double tq) {
+    return InterpolateBodyPose(cs, tq) * T_body_lidar;
+  };
+  if (s->moving_scene) {
+    const double t_end = t_start + 1.0 / setup.lidar.rate_hz;
+    s->moving_scene->PoseTrees(TreeTilt(model, s, t_end), t_start, t_end);
+  }
+  const EmbreeScene& scene = s->moving_scene ? *s->moving_scene : *model.scene();
+  fusion::PointCloud cloud = SimulateSweep(*model.lidar(), scene, pose_at, t_start, &s->lidar_rng);
+  // Fired from t_start on, stamped by the LiDAR's clock.
+  cloud.t_start_s +=
+      ClockError(setup.lidar.clock_offset_s, setup.lidar.clock_jitter_s, &s->lidar_clock_rng);
+  msg.data = feed::SensorMessage(std::move(cloud));
+  ++s->sweep_k;
+  return msg;
+}
+
+}  // namespace
+
 std::optional<Message> Next(const SimModel& model, SimState* s) {
   if (!s->pending.empty()) {
     Message m = std::move(s->pending.front());
@@ -221,7 +293,7 @@ std::optional<Message> Next(const SimModel& model, SimState* s) {
       // Measured at t, stamped by the IMU's clock.
       sample.t_s +=
           ClockError(setup.imu.clock_offset_s, setup.imu.clock_jitter_s, &s->imu_clock_rng);
-      msg.data = sample;
+      msg.data = feed::SensorMessage(sample);
       ++s->imu_k;
       return msg;
     }
@@ -242,73 +314,16 @@ std::optional<Message> Next(const SimModel& model, SimState* s) {
       ++s->truth_k;
       return msg;
     }
-    case kGnssEvent: {
-      const Eigen::Vector3d antenna = InterpolateBodyPose(*s, t) * T_body_antenna.translation();
-      if (s->moving_scene) s->moving_scene->PoseTrees(TreeTilt(model, s, t), t, t);
-      const EmbreeScene& scene = s->moving_scene ? *s->moving_scene : *model.scene();
-      const GnssEpoch epoch =
-          SimulateGnssEpoch(*model.gnss(), scene, t, antenna, &s->gnss, &s->gnss_rng);
-      s->last_gnss_status = epoch.true_state;
-      s->last_clear_sats = epoch.clear_sats;
-      GnssTruth truth;
-      truth.t_s = t;
-      truth.antenna_world_m = antenna;
-      truth.state = epoch.true_state;
-      truth.clear_sats = epoch.clear_sats;
-      truth.above_mask_sats = epoch.above_mask_sats;
-      truth.pdop_clear = epoch.pdop_clear;
-      truth.error_enu_m = epoch.error_enu_m;
-      truth.false_fix = epoch.false_fix;
-      truth.false_fix_offset_enu_m = epoch.false_fix_offset_enu_m;
-      truth.nlos_sats = epoch.nlos_sats;
-      truth.nlos_error_enu_m = epoch.nlos_error_enu_m;
-      // Published latency_s after the measurement, stamped at reception or measurement.
-      const double published_s = t + setup.gnss.latency_s;
-      truth.fix_stamp_s = setup.gnss.latency_stamp == GnssStamp::kReception ? published_s : t;
-      truth.published_s = published_s;
-      msg.data = epoch.fix;
-      std::get<fusion::GnssFix>(msg.data).t_s = truth.fix_stamp_s;
-      Message truth_msg;
-      truth_msg.data = truth;
-      ++s->gnss_k;
-      if (setup.gnss.latency_s > 0.0) {
-        msg.t_s = truth_msg.t_s = published_s;
-        s->delayed_gnss.emplace_back(std::move(msg), std::move(truth_msg));
-        return Next(model, s);
-      }
-      truth_msg.t_s = t;
-      s->pending.push_back(std::move(truth_msg));
-      return msg;
-    }
+    case kGnssEvent:
+      return GnssEvent(model, s, t, std::move(msg));
     case kGnssPublishEvent: {
       msg = std::move(s->delayed_gnss.front().first);
       s->pending.push_back(std::move(s->delayed_gnss.front().second));
       s->delayed_gnss.pop_front();
       return msg;
     }
-    default: {
-      // Sweep k spans [k, k + 1) / rate; physics is already simulated up to its end.
-      const double t_start = static_cast<double>(s->sweep_k) / setup.lidar.rate_hz;
-      // The LiDAR's true mount (the core is told setup.extrinsics.T_body_lidar).
-      const Eigen::Isometry3d T_body_lidar = model.T_body_lidar_true();
-      const SimState& cs = *s;
-      const LidarPoseFn pose_at = [&cs, &T_body_lidar](double tq) {
-        return InterpolateBodyPose(cs, tq) * T_body_lidar;
-      };
-      if (s->moving_scene) {
-        const double t_end = t_start + 1.0 / setup.lidar.rate_hz;
-        s->moving_scene->PoseTrees(TreeTilt(model, s, t_end), t_start, t_end);
-      }
-      const EmbreeScene& scene = s->moving_scene ? *s->moving_scene : *model.scene();
-      fusion::PointCloud cloud =
-          SimulateSweep(*model.lidar(), scene, pose_at, t_start, &s->lidar_rng);
-      // Fired from t_start on, stamped by the LiDAR's clock.
-      cloud.t_start_s +=
-          ClockError(setup.lidar.clock_offset_s, setup.lidar.clock_jitter_s, &s->lidar_clock_rng);
-      msg.data = std::move(cloud);
-      ++s->sweep_k;
-      return msg;
-    }
+    default:
+      return SweepEvent(model, s, std::move(msg));
   }
 }
 

@@ -6,7 +6,7 @@
 //
 //   sim::SimModel model(world, setup);
 //   sim::SimState state = sim::MakeSimState(model);
-//   while (auto msg = sim::Next(model, &state)) { ... std::get_if<fusion::ImuSample>(&msg->data) }
+//   while (auto msg = sim::Next(model, &state)) { ... sim::Get<fusion::ImuSample>(*msg) }
 #pragma once
 
 #include <Eigen/Core>
@@ -15,9 +15,11 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <variant>
 
+#include "feed/sensor_message.h"
 #include "fusion/extrinsics.h"
 #include "fusion/types.h"
 #include "sim/controller.h"
@@ -85,10 +87,36 @@ struct GnssTruth {
 // ImuSample::t_s and PointCloud::t_start_s are shifted by imu/lidar.clock_offset_s + jitter, a
 // GnssFix is stamped at its reception or measurement time (gnss.latency_stamp). Truth samples are
 // on the true clock.
+// The sensor data are the stream the fusion core is fed (feed::SensorMessage); the truth is the
+// simulator's side channel beside it, in the same time order.
 struct Message {
   double t_s = 0.0;
-  std::variant<fusion::ImuSample, fusion::PointCloud, fusion::GnssFix, GnssTruth, TruthSample> data;
+  std::variant<feed::SensorMessage, GnssTruth, TruthSample> data;
 };
+
+// The sensor message, or null for a truth message.
+inline const feed::SensorMessage* Sensor(const Message& message) {
+  return std::get_if<feed::SensorMessage>(&message.data);
+}
+inline feed::SensorMessage* Sensor(Message* message) {
+  return std::get_if<feed::SensorMessage>(&message->data);
+}
+
+// The payload of `message` if it is a T (a sensor type of feed::SensorMessage, GnssTruth or
+// TruthSample), else null.
+template <typename T>
+const T* Get(const Message& message) {
+  if constexpr (std::is_same_v<T, GnssTruth> || std::is_same_v<T, TruthSample>) {
+    return std::get_if<T>(&message.data);
+  } else {
+    const feed::SensorMessage* sensor = Sensor(message);
+    return sensor != nullptr ? std::get_if<T>(sensor) : nullptr;
+  }
+}
+template <typename T>
+T* Get(Message* message) {
+  return const_cast<T*>(Get<T>(*static_cast<const Message*>(message)));
+}
 
 class SimModel {
  public:

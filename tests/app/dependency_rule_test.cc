@@ -1,6 +1,7 @@
 // Checks the dependency rule of DESIGN.md on the sources: fusion/ and worlds/ include no
 // simulator, rendering, I/O-format or CLI library, and none of the modules above them
-// (fusion/ not even worlds/).
+// (fusion/ not even worlds/); feed/ (the message stream and the feeder) no simulator and no
+// dataset format.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -64,6 +65,14 @@ TEST(DependencyRule, WorldsIsPureGeometry) {
   std::vector<std::string> forbidden = kExternal;
   forbidden.push_back("fusion/");
   ExpectNoForbiddenIncludes("worlds", forbidden);
+}
+
+// The feeder and the message stream serve a replay of a recording as well as the simulation loop:
+// no simulator, no dataset format, nothing of the harness above them.
+TEST(DependencyRule, FeedNeedsNoSimulatorAndNoDatasetFormat) {
+  ExpectNoForbiddenIncludes(
+      "feed", {"mujoco", "embree", "GL/", "osmesa", "rosbag", "ros/", "sensor_msgs", "yaml-cpp/",
+               "app/", "harness/", "sim/", "datasets/", "worlds/generate"});
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "reports/report_json.h"
 #include "tests/app/glio_process.h"
@@ -11,6 +14,11 @@ namespace {
 
 using app_test::RunGlio;
 using app_test::ScratchDir;
+
+std::string Bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 // A short stretch of the quick scenario (its standstill covers the core's default 3 s IMU
 // calibration, which a replay without --config uses).
@@ -43,6 +51,34 @@ TEST(RecordReplayCli, RecordThenReplayWritesARunFolder) {
                               (dir / "short.txt").string() + "'");
   EXPECT_EQ(bad_gt.exit_code, 2) << bad_gt.output;
   EXPECT_NE(bad_gt.output.find("short.txt"), std::string::npos) << bad_gt.output;
+}
+
+// `glio run --sim-only` is the short form of `glio record --format kitti`: the very same folder,
+// file for file and byte for byte, which `glio replay` reads.
+TEST(RecordReplayCli, SimOnlyWritesTheKittiFolderOfRecord) {
+  namespace fs = std::filesystem;
+  const auto dir = ScratchDir("record_replay_cli_sim_only");
+  const fs::path sim_only = dir / "sim_only";
+  const fs::path kitti = dir / "kitti";
+  const auto run =
+      RunGlio("run scenarios/quick.yaml --sim-only --out '" + sim_only.string() + "'" + kTiny);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto rec =
+      RunGlio("record scenarios/quick.yaml --format kitti --out '" + kitti.string() + "'" + kTiny);
+  ASSERT_EQ(rec.exit_code, 0) << rec.output;
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kitti)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path relative = entry.path().lexically_relative(kitti);
+    ASSERT_TRUE(fs::exists(sim_only / relative)) << relative;
+    EXPECT_EQ(Bytes(sim_only / relative), Bytes(entry.path())) << relative;
+    ++files;
+  }
+  EXPECT_GT(files, 45);  // 45 scans in velodyne/ and velodyne_times/, the text files
+  EXPECT_FALSE(fs::exists(sim_only / "scans"));
+  const auto rep =
+      RunGlio("replay '" + sim_only.string() + "' --out '" + (dir / "run").string() + "' --quiet");
+  EXPECT_EQ(rep.exit_code, 0) << rep.output;
 }
 
 TEST(RecordReplayCli, BadInputExitsWithTwo) {

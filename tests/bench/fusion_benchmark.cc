@@ -23,8 +23,8 @@
 #include "fusion/odometry.h"
 #include "harness/loop.h"
 #include "harness/scenario_loader.h"
+#include "harness/simulation.h"
 #include "sim/simulator.h"
-#include "worlds/generate.h"
 
 namespace {
 
@@ -66,12 +66,11 @@ double EndTime(const fusion::PointCloud& c) {
 }
 
 Recording Record(const std::string& preset) {
-  const harness::Scenario scenario = BenchScenario(preset);
-  const worlds::World world = worlds::GenerateWorld(scenario.world, scenario.route, scenario.seed);
-  sim::SimSetup setup = harness::MakeSimSetup(scenario);
-  setup.duration_s = kWarmUpS + 0.1 * (kRecordedScans + 3);
-  const sim::SimModel model(world, setup);
-  sim::SimState state = sim::MakeSimState(model);
+  harness::Scenario scenario = BenchScenario(preset);
+  scenario.duration_s = kWarmUpS + 0.1 * (kRecordedScans + 3);
+  harness::Simulation simulation = harness::MakeSimulation(scenario);
+  const sim::SimModel& model = *simulation.model;
+  const sim::SimSetup& setup = model.setup();
   fusion::Config config = scenario.fusion;
   config.mode = fusion::Mode::kGlio;
   Recording rec;
@@ -80,21 +79,21 @@ Recording Record(const std::string& preset) {
   std::optional<fusion::PointCloud> waiting;  // a scan waiting for the IMU sample at its end
   double waiting_end = 0.0;
   double points = 0.0;
-  while (std::optional<sim::Message> msg = sim::Next(model, &state)) {
+  while (std::optional<sim::Message> msg = sim::Next(model, &simulation.state)) {
     const bool warm_up = msg->t_s < kWarmUpS;
-    if (const auto* imu = std::get_if<fusion::ImuSample>(&msg->data)) {
+    if (const auto* imu = sim::Get<fusion::ImuSample>(*msg)) {
       if (warm_up) {
         rec.warm->AddImu(*imu);
       } else {
         step.before.emplace_back(*imu);
       }
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&msg->data)) {
+    } else if (const auto* fix = sim::Get<fusion::GnssFix>(*msg)) {
       if (warm_up) {
         rec.warm->AddGnss(*fix);
       } else {
         step.before.emplace_back(*fix);
       }
-    } else if (const auto* cloud = std::get_if<fusion::PointCloud>(&msg->data)) {
+    } else if (const auto* cloud = sim::Get<fusion::PointCloud>(*msg)) {
       if (warm_up) {
         rec.warm->AddScan(*cloud);
       } else if (!waiting) {

@@ -59,7 +59,7 @@ void BM_SimulatorRealTimeFactor(benchmark::State& bench) {
   for (auto _ : bench) {
     sim::SimState state = sim::MakeSimState(model);
     while (auto msg = sim::Next(model, &state)) {
-      if (const auto* pc = std::get_if<fusion::PointCloud>(&msg->data)) {
+      if (const auto* pc = sim::Get<fusion::PointCloud>(*msg)) {
         points += static_cast<long long>(pc->size());
       }
       benchmark::DoNotOptimize(msg);

@@ -63,11 +63,11 @@ inline void ExpectSameTruthAndMetadata(const harness::SensorLog& expected,
   }
 }
 
-// The DatasetError of reading `path`, "" when it reads.
+// The glio::InputError of reading `path`, "" when it reads.
 inline std::string ReadError(const std::string& path) {
   try {
     harness::ReadSensorLog(path, {});
-  } catch (const harness::DatasetError& e) {
+  } catch (const glio::InputError& e) {
     return e.what();
   }
   return "";

@@ -1,4 +1,4 @@
-// Bad dataset input: unusable data -> DatasetError with a clear message; repairable data ->
+// Bad dataset input: unusable data -> glio::InputError with a clear message; repairable data ->
 // counted warnings; never a crash.
 #include <gtest/gtest.h>
 

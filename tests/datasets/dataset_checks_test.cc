@@ -24,7 +24,7 @@ using glio_test::TempPath;
 std::string ErrorOf(const std::string& path, harness::ReadReport* report = nullptr) {
   try {
     harness::ReadSensorLog(path, {}, report);
-  } catch (const harness::DatasetError& e) {
+  } catch (const glio::InputError& e) {
     return e.what();
   }
   return "";

@@ -67,8 +67,8 @@ TEST(DatasetKitti, BadCsvLineNamesFileAndLine) {
   std::ofstream(dir + "/imu.csv", std::ios::app) << "5.000000000,1,2,x,4,5,6\n";
   try {
     harness::ReadSensorLog(dir, {});
-    FAIL() << "expected a DatasetError";
-  } catch (const harness::DatasetError& e) {
+    FAIL() << "expected a glio::InputError";
+  } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("imu.csv:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("az_mps2"), std::string::npos) << e.what();
   }
@@ -99,8 +99,8 @@ TEST(DatasetKitti, NegativeFeedOrderCountNamesFileAndLine) {
   std::ofstream(dir + "/feed_order.csv") << "scan,imu_before,gnss_before\n0,-5.0,0\n";
   try {
     harness::ReadSensorLog(dir, {});
-    FAIL() << "expected a DatasetError";
-  } catch (const harness::DatasetError& e) {
+    FAIL() << "expected a glio::InputError";
+  } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("feed_order.csv:2: column imu_before"), std::string::npos)
         << e.what();
   }

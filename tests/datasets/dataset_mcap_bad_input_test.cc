@@ -1,6 +1,6 @@
 // Bad MCAP input: a truncated file, a bad magic, a chunk whose CRC does not match, an unknown
 // chunk compression, a message encoding that is not CDR, a schema that is not ROS 2 and a
-// truncated CDR message are each a DatasetError naming the file, the offset or record and what
+// truncated CDR message are each a glio::InputError naming the file, the offset or record and what
 // was expected; never a crash.
 #include <gtest/gtest.h>
 

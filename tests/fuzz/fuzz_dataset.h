@@ -1,5 +1,5 @@
 // The body of the dataset-file fuzz targets (fuzz_bag.cc, fuzz_mcap.cc): the input is written to
-// a file and read as a dataset. Properties: bad input is a DatasetError (never another
+// a file and read as a dataset. Properties: bad input is a glio::InputError (never another
 // exception, a crash or a hang); what reads is finite.
 #pragma once
 
@@ -22,7 +22,7 @@ inline int FuzzDatasetFile(const std::filesystem::path& dir,
   harness::SensorLog log;
   try {
     log = harness::ReadSensorLog(path, {});
-  } catch (const harness::DatasetError&) {
+  } catch (const glio::InputError&) {
     return 0;
   }
   for (const harness::SensorMessage& m : log.messages) {

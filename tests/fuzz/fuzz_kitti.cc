@@ -1,7 +1,7 @@
 // libFuzzer target: the KITTI-style folder reader. Input: '\0'-separated parts written as
 // times.txt, imu.csv, gnss.csv, calib.yaml, feed_order.csv, ground_truth.tum,
 // velodyne/000000.bin, velodyne_times/000000.bin, velodyne/000001.bin. Properties: bad input is a
-// DatasetError; what reads is finite and in time order per sensor.
+// glio::InputError; what reads is finite and in time order per sensor.
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   harness::SensorLog log;
   try {
     log = harness::ReadSensorLog(dir.string(), {});
-  } catch (const harness::DatasetError&) {
+  } catch (const glio::InputError&) {
     return 0;
   }
   double last_imu = -INFINITY;

@@ -24,7 +24,7 @@ std::vector<sim::Message> Stream() {
     s.t_s = t;
     s.accel_mps2 = {0.3, 0.0, 9.81};
     s.gyro_radps = {0.0, 0.0, 0.1};
-    out.push_back({t, s});
+    out.push_back({t, feed::SensorMessage(s)});
     if (i % 20 == 0) {
       fusion::GnssFix f;
       f.t_s = t;
@@ -32,7 +32,7 @@ std::vector<sim::Message> Stream() {
       f.lon_deg = 108.07;
       f.status = fusion::GnssStatus::kFloat;
       f.num_sats = 12;
-      out.push_back({t, f});
+      out.push_back({t, feed::SensorMessage(f)});
       sim::GnssTruth g;
       g.t_s = t;
       g.state = f.status;
@@ -47,7 +47,7 @@ std::vector<sim::Message> Stream() {
         c.ring.push_back(0);
         c.intensity.push_back(1.0f);
       }
-      out.push_back({t, c});
+      out.push_back({t, feed::SensorMessage(std::move(c))});
     }
   }
   return out;
@@ -68,7 +68,7 @@ template <class T>
 std::vector<const T*> All(const std::vector<sim::Message>& messages) {
   std::vector<const T*> out;
   for (const sim::Message& m : messages) {
-    if (const T* p = std::get_if<T>(&m.data)) out.push_back(p);
+    if (const T* p = sim::Get<T>(m)) out.push_back(p);
   }
   return out;
 }

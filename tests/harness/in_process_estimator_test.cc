@@ -33,7 +33,7 @@ struct Seen {
 };
 
 // Believes it never moves: one identity pose per scan, at the scan's start. Counts its input.
-class StandStill : public Estimator {
+class StandStill : public feed::Estimator {
  public:
   explicit StandStill(Seen* seen) : seen_(seen) {}
   void AddImu(const fusion::ImuSample&) override { ++seen_->imu; }
@@ -48,7 +48,7 @@ class StandStill : public Estimator {
   std::vector<fusion::StampedPose> poses_;
 };
 
-class Silent : public Estimator {
+class Silent : public feed::Estimator {
  public:
   void AddImu(const fusion::ImuSample&) override {}
   void AddGnss(const fusion::GnssFix&) override {}
@@ -59,14 +59,14 @@ class Silent : public Estimator {
 TEST(InProcessEstimator, RunsBesideTheCoreOnTheSameMessagesAndIsScored) {
   const Scenario scenario = Tiny();
   LoopOptions alone;
-  alone.modes = {"glio"};
+  alone.modes = {fusion::Mode::kGlio};
   const LoopResult reference = RunLoop(scenario, alone);
 
   LoopOptions with_user = alone;
   Seen seen;
   with_user.in_process.push_back(
       {"still",
-       [&seen] { return std::unique_ptr<Estimator>(std::make_unique<StandStill>(&seen)); }});
+       [&seen] { return std::unique_ptr<feed::Estimator>(std::make_unique<StandStill>(&seen)); }});
   const LoopResult loop = RunLoop(scenario, with_user);
   ASSERT_EQ(loop.modes.size(), 2u);
   EXPECT_EQ(seen.imu, loop.imu_messages);
@@ -76,7 +76,7 @@ TEST(InProcessEstimator, RunsBesideTheCoreOnTheSameMessagesAndIsScored) {
             reports::FormatTum(reference.modes[0].estimate_orchard));
 
   const ModeRun& still = loop.modes[1];
-  EXPECT_FALSE(still.built_in);
+  EXPECT_FALSE(still.core_mode.has_value());
   EXPECT_EQ(static_cast<int>(still.estimate_orchard.size()), loop.scans);
   RunInputs in;
   in.mode = "still";
@@ -104,7 +104,7 @@ TEST(InProcessEstimator, NoPosesIsAFailedModeInTheRunFolder) {
   options.quiet = true;
   options.images = false;
   options.in_process.push_back(
-      {"silent", [] { return std::unique_ptr<Estimator>(std::make_unique<Silent>()); }});
+      {"silent", [] { return std::unique_ptr<feed::Estimator>(std::make_unique<Silent>()); }});
   const RunOutcome outcome = RunScenario(scenario, options);
   ASSERT_EQ(outcome.report.runs.size(), 2u);
   EXPECT_TRUE(outcome.report.runs[0].second.passed);

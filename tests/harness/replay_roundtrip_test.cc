@@ -46,7 +46,7 @@ class ReplayRoundTrip : public ::testing::TestWithParam<Format> {};
 TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   const harness::Scenario scenario = TinyScenario();
   harness::LoopOptions loop_options;
-  loop_options.modes = {"glio"};
+  loop_options.modes = {fusion::Mode::kGlio};
   const harness::LoopResult loop = harness::RunLoop(scenario, loop_options);
   ASSERT_EQ(loop.modes.size(), 1u);
   ASSERT_GT(loop.modes[0].estimate_orchard.size(), 10u);

@@ -51,14 +51,14 @@ Stream RunSim(const SimSetup& setup) {
   while (auto m = Next(model, &state)) {
     EXPECT_GE(m->t_s, last_t);  // publication order
     last_t = m->t_s;
-    if (const auto* s = std::get_if<fusion::ImuSample>(&m->data)) out.imu.push_back(*s);
-    if (const auto* c = std::get_if<fusion::PointCloud>(&m->data)) out.clouds.push_back(*c);
-    if (const auto* f = std::get_if<fusion::GnssFix>(&m->data)) {
+    if (const auto* s = sim::Get<fusion::ImuSample>(*m)) out.imu.push_back(*s);
+    if (const auto* c = sim::Get<fusion::PointCloud>(*m)) out.clouds.push_back(*c);
+    if (const auto* f = sim::Get<fusion::GnssFix>(*m)) {
       out.fixes.push_back(*f);
       out.fix_published_s.push_back(m->t_s);
     }
-    if (const auto* g = std::get_if<GnssTruth>(&m->data)) out.gnss_truth.push_back(*g);
-    if (const auto* t = std::get_if<TruthSample>(&m->data)) out.truth_t_s.push_back(t->t_s);
+    if (const auto* g = sim::Get<GnssTruth>(*m)) out.gnss_truth.push_back(*g);
+    if (const auto* t = sim::Get<TruthSample>(*m)) out.truth_t_s.push_back(t->t_s);
   }
   return out;
 }

@@ -43,10 +43,10 @@ std::string Scans(const SimModel& model) {
   SimState state = MakeSimState(model);
   std::string out;
   while (auto m = Next(model, &state)) {
-    if (const auto* pc = std::get_if<fusion::PointCloud>(&m->data)) {
+    if (const auto* pc = sim::Get<fusion::PointCloud>(*m)) {
       out.append(reinterpret_cast<const char*>(pc->points_lidar.data()),
                  pc->size() * sizeof(Eigen::Vector3f));
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&m->data)) {
+    } else if (const auto* fix = sim::Get<fusion::GnssFix>(*m)) {
       out.append(reinterpret_cast<const char*>(&fix->lat_deg), sizeof(double));
       out.append(reinterpret_cast<const char*>(&fix->num_sats), sizeof(fix->num_sats));
     }

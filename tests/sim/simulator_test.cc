@@ -44,22 +44,22 @@ std::string Serialize(const SimModel& model) {
   while (auto m = Next(model, &state)) {
     Append(&out, m->t_s);
     Append(&out, m->data.index());
-    if (const auto* imu = std::get_if<fusion::ImuSample>(&m->data)) {
+    if (const auto* imu = sim::Get<fusion::ImuSample>(*m)) {
       Append(&out, imu->accel_mps2);
       Append(&out, imu->gyro_radps);
-    } else if (const auto* pc = std::get_if<fusion::PointCloud>(&m->data)) {
+    } else if (const auto* pc = sim::Get<fusion::PointCloud>(*m)) {
       Append(&out, pc->t_start_s);
       for (std::size_t i = 0; i < pc->size(); ++i) {
         Append(&out, pc->points_lidar[i]);
         Append(&out, pc->time_offset_s[i]);
         Append(&out, pc->ring[i]);
       }
-    } else if (const auto* fix = std::get_if<fusion::GnssFix>(&m->data)) {
+    } else if (const auto* fix = sim::Get<fusion::GnssFix>(*m)) {
       Append(&out, fix->lat_deg);
       Append(&out, fix->lon_deg);
       Append(&out, fix->alt_m);
       Append(&out, fix->status);
-    } else if (const auto* truth = std::get_if<TruthSample>(&m->data)) {
+    } else if (const auto* truth = sim::Get<TruthSample>(*m)) {
       Append(&out, truth->T_world_body.matrix());
     }
   }
@@ -75,20 +75,20 @@ TEST(SimulatorTest, MessagesInTimeOrderAtTheirRates) {
   while (auto m = Next(model, &state)) {
     ASSERT_GE(m->t_s, last_t) << "message " << imu + truth + fixes + gnss_truth + scans;
     last_t = m->t_s;
-    if (const auto* s = std::get_if<fusion::ImuSample>(&m->data)) {
+    if (const auto* s = sim::Get<fusion::ImuSample>(*m)) {
       EXPECT_EQ(s->t_s, m->t_s);
       ++imu;
-    } else if (const auto* t = std::get_if<TruthSample>(&m->data)) {
+    } else if (const auto* t = sim::Get<TruthSample>(*m)) {
       last_antenna = t->antenna_world_m;
       ++truth;
-    } else if (const auto* f = std::get_if<fusion::GnssFix>(&m->data)) {
+    } else if (const auto* f = sim::Get<fusion::GnssFix>(*m)) {
       EXPECT_EQ(f->t_s, m->t_s);
       ++fixes;
-    } else if (const auto* g = std::get_if<GnssTruth>(&m->data)) {
+    } else if (const auto* g = sim::Get<GnssTruth>(*m)) {
       // The epoch's truth antenna is the truth record's at the same time (both at 10 Hz ticks).
       EXPECT_LT((g->antenna_world_m - last_antenna).norm(), 0.03);
       ++gnss_truth;
-    } else if (const auto* pc = std::get_if<fusion::PointCloud>(&m->data)) {
+    } else if (const auto* pc = sim::Get<fusion::PointCloud>(*m)) {
       // Published at the sweep end; every point fired inside the sweep.
       EXPECT_NEAR(pc->t_start_s, m->t_s - 0.1, 1e-9);
       ASSERT_FALSE(pc->empty());
@@ -114,12 +114,12 @@ TEST(SimulatorTest, ImuAtStandstillReadsGravityAndRobotMovesAfterIt) {
   int n = 0;
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
   while (auto m = Next(model, &state)) {
-    if (const auto* s = std::get_if<fusion::ImuSample>(&m->data)) {
+    if (const auto* s = sim::Get<fusion::ImuSample>(*m)) {
       if (s->t_s > 0.3 && s->t_s < 1.0) {
         sum += s->accel_mps2;
         ++n;
       }
-    } else if (const auto* t = std::get_if<TruthSample>(&m->data)) {
+    } else if (const auto* t = sim::Get<TruthSample>(*m)) {
       if (t->t_s == 0.5) start = t->T_world_body.translation();
       end = t->T_world_body.translation();
     }

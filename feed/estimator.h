@@ -1,7 +1,8 @@
-// The estimator the loop feeds: any odometry that takes the time-ordered sensor messages and
-// gives body poses. fusion::Odometry is one (OdometryEstimator); a C++ user's own estimator
-// derives from Estimator and runs in the loop beside the built-in modes, on the same messages,
-// scored with the same metrics (LoopOptions::in_process, RunOptions::in_process).
+// The estimator the feeder feeds (feed/feeder.h): any odometry that takes the time-ordered
+// sensor messages and gives body poses. fusion::Odometry is one (OdometryEstimator); a C++
+// user's own estimator derives from Estimator and runs in the loop beside the built-in modes,
+// on the same messages, scored with the same metrics (LoopOptions::in_process,
+// RunOptions::in_process).
 #pragma once
 
 #include <functional>
@@ -13,7 +14,7 @@
 #include "fusion/odometry.h"
 #include "fusion/types.h"
 
-namespace harness {
+namespace feed {
 
 class Estimator {
  public:
@@ -53,4 +54,4 @@ struct InProcessEstimator {
   std::function<std::unique_ptr<Estimator>()> make;
 };
 
-}  // namespace harness
+}  // namespace feed
