@@ -169,6 +169,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   // The loop, with a progress bar in sim seconds.
   Progress progress("run " + scenario.name, scenario.duration_s, "sim s");
   LoopOptions loop_options;
+  loop_options.modes.clear();
   for (const std::string& name : modes) loop_options.modes.push_back(ParseMode(name));
   loop_options.in_process = options.in_process;
   // progress.txt ("sim_s_done sim_s_total"), about once a wall second, lets a sweep show the
