@@ -33,7 +33,7 @@ struct FolderContext {
 };
 
 // Reads scenario.yaml and gnss_fixes.csv of a run folder already read into `folder`.
-// Throws glio::InputError / FileFormatError naming the file.
+// Throws glio::InputError naming the file.
 FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder& folder);
 
 // The scenario's scheduled outages as scored intervals (a 0 s one included: cause "none").

@@ -1,7 +1,7 @@
 // Checks the dependency rule of DESIGN.md on the sources: every module includes only the modules
 // below it; fusion/ and worlds/ include no simulator, rendering, I/O-format or CLI library (fusion/
-// not even worlds/); the outside libraries of one module (MuJoCo, the ROS formats, CLI11) stay
-// in it.
+// not even worlds/); feed/ (the message stream and the feeder) no simulator and no dataset format;
+// the outside libraries of one module (MuJoCo, the ROS formats, CLI11) stay in it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,19 +59,24 @@ const std::vector<std::string> kExternal = {
 // The project's modules, bottom to top (DESIGN.md): each may include only the modules listed as
 // below it. fusion/'s message types (types.h, extrinsics.h: the header-only glio_fusion_types)
 // are open to the simulator and the data modules; the core itself only to harness/ and app/.
-const std::vector<std::string> kModules = {"common",  "fusion",   "worlds",  "sim", "reports",
-                                           "metrics", "datasets", "harness", "app"};
+const std::vector<std::string> kModules = {"common",  "fusion", "worlds",   "sim",     "reports",
+                                           "metrics", "feed",   "datasets", "harness", "app"};
 const std::vector<std::pair<std::string, std::vector<std::string>>> kAllowed = {
     {"common", {}},
     {"fusion", {"common/"}},
     {"worlds", {"common/"}},
-    {"sim", {"common/", "worlds/", "fusion/types.h", "fusion/extrinsics.h"}},
+    {"sim",
+     {"common/", "worlds/", "fusion/types.h", "fusion/extrinsics.h", "feed/sensor_message.h"}},
     {"reports", {"common/", "worlds/"}},
     {"metrics", {"common/", "worlds/", "reports/", "fusion/types.h", "fusion/extrinsics.h"}},
-    {"datasets", {"common/", "reports/", "fusion/types.h", "fusion/extrinsics.h"}},
-    {"harness", {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "datasets/"}},
+    {"feed", {"common/", "fusion/", "metrics/"}},
+    {"datasets",
+     {"common/", "reports/", "fusion/types.h", "fusion/extrinsics.h", "feed/sensor_message.h"}},
+    {"harness",
+     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "feed/", "datasets/"}},
     {"app",
-     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "datasets/", "harness/"}},
+     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "feed/", "datasets/",
+      "harness/"}},
 };
 
 // Outside libraries that belong to one module: the simulator's physics and rendering, the ROS
@@ -152,6 +157,14 @@ TEST(DependencyRule, CoversEveryModule) {
     EXPECT_NE(std::find(kModules.begin(), kModules.end(), name), kModules.end())
         << name << "/ has C++ sources but no place in the dependency rule's module list";
   }
+}
+
+// The feeder and the message stream serve a replay of a recording as well as the simulation loop:
+// no simulator, no dataset format, nothing of the harness above them.
+TEST(DependencyRule, FeedNeedsNoSimulatorAndNoDatasetFormat) {
+  ExpectNoForbiddenIncludes(
+      "feed", {"mujoco", "embree", "GL/", "osmesa", "rosbag", "ros/", "sensor_msgs", "yaml-cpp/",
+               "app/", "harness/", "sim/", "datasets/", "worlds/generate"});
 }
 
 }  // namespace
