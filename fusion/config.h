@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "fusion/ground.h"
+#include "fusion/observer.h"
+#include "fusion/registration.h"
 
 namespace fusion {
 
@@ -43,43 +45,41 @@ inline const char* ToString(Mode m) {
 inline bool UsesGnss(Mode m) { return m == Mode::kGlio || m == Mode::kGnss; }
 inline bool UsesLidar(Mode m) { return m != Mode::kGnss; }
 
-struct Config {
-  Mode mode = Mode::kGlio;
-
-  // GNSS (sec. 2.1 (3), 2.2, 2.5).
-  double gnss_health_distance_m = 5.0;  // d_G, sec. 2.2
-  double registration_check_m = 0.5;    // rho, sec. 2.5
-  int gnss_min_satellites = 4;          // sec. 2.1 (3): fewer satellites are discarded
+// GNSS (sec. 2.1 (3), 2.2, 2.5) and its fusion; keys fusion.gnss_* and fusion.registration_*.
+struct GnssConfig {
+  double health_distance_m = 5.0;     // d_G, sec. 2.2
+  double registration_check_m = 0.5;  // rho, sec. 2.5
+  int min_satellites = 4;             // sec. 2.1 (3): fewer satellites are discarded
   // Beyond the paper: the fix is trusted in proportion to its covariance, floored per status
   // (1-sigma, metres). A fix is fused with weight sigma_reg^2 / (sigma_reg^2 + sigma_fix^2).
-  double gnss_sigma_fixed_m = 0.02;
-  double gnss_sigma_float_m = 0.3;
-  double gnss_sigma_single_m = 1.5;
+  double sigma_fixed_m = 0.02;
+  double sigma_float_m = 0.3;
+  double sigma_single_m = 1.5;
   double registration_sigma_m = 0.05;  // 1-sigma of a scan-to-map registration
-  double gnss_sync_s = 0.06;           // a fix this close to a scan end is "synchronised" (kappa)
-  double gnss_velocity_kappa = 0.0;    // kappa of the Eq. (7) velocity term (paper: 1)
-  double gnss_yaw_baseline_m = 5.0;    // T_W_G yaw: travel before the first track alignment
-  double gnss_yaw_freeze_m = 40.0;     // T_W_G yaw: refined until this track length
+  double sync_s = 0.06;                // a fix this close to a scan end is "synchronised" (kappa)
+  double velocity_kappa = 0.0;         // kappa of the Eq. (7) velocity term (paper: 1)
+  double yaw_baseline_m = 5.0;         // T_W_G yaw: travel before the first track alignment
+  double yaw_freeze_m = 40.0;          // T_W_G yaw: refined until this track length
   // Error-aware fusion (fusion/gnss_filter.h). The correlation times of the receiver's bias per
   // status are assumptions from how each solution is formed (Groves 2013, sec. 9.3-9.4, 10.4):
   // a fixed solution's residual error is carrier multipath, correlated over seconds; a float
   // solution's is dominated by the float ambiguities, which converge over tens of seconds; a
   // single solution's by code multipath and atmosphere, correlated over a minute and more.
-  GnssFusion gnss_fusion = GnssFusion::kFilter;
-  double gnss_bias_tau_fixed_s = 5.0;
-  double gnss_bias_tau_float_s = 20.0;
-  double gnss_bias_tau_single_s = 60.0;
-  double gnss_bias_fraction = 0.9;    // share of a fix's variance that is the slow bias
-  double gnss_latency_sigma_s = 0.1;  // prior 1-sigma of the fix latency (PX4 assumes 0.11 s)
-  double gnss_gate_chi2 = 16.27;      // innovation and displacement gates: chi^2(3) at 99.9 %
-  int gnss_adaptive_window = 50;      // fixes in the innovation-based noise adaptation
+  GnssFusion fusion = GnssFusion::kFilter;
+  double bias_tau_fixed_s = 5.0;
+  double bias_tau_float_s = 20.0;
+  double bias_tau_single_s = 60.0;
+  double bias_fraction = 0.9;    // share of a fix's variance that is the slow bias
+  double latency_sigma_s = 0.1;  // prior 1-sigma of the fix latency (PX4 assumes 0.11 s)
+  double gate_chi2 = 16.27;      // innovation and displacement gates: chi^2(3) at 99.9 %
+  int adaptive_window = 50;      // fixes in the innovation-based noise adaptation
   // Fixes rejected without a break for this long re-align the filter (gnss_filter.h). Longer
   // than a wrong integer fix survives before the satellites' motion exposes it (tens of seconds,
   // an assumption: REALISM-FACTS part 2 sec. 4 found no published duration).
-  double gnss_realign_s = 60.0;
+  double realign_s = 60.0;
   // Largest adaptive scale of the drift noise (gnss_filter.h); 1 = off, the default: the test
   // cannot tell a drifting odometry from an unmodelled receiver bias (NLOS multipath).
-  double gnss_drift_scale_max = 1.0;
+  double drift_scale_max = 1.0;
   // Prior 1-sigma of the odometry track's yaw against the body's heading (gnss_filter.h): a
   // LiDAR-body yaw calibration error turns the registered track, not the heading; > 0 takes
   // T_W_G from the body heading and lets the filter estimate that yaw. Off (0) by default: with
@@ -87,62 +87,60 @@ struct Config {
   // field preset's anchored ATE falls from 0.714 m to 0.315 m (seed 1, its 0.5 deg mount yaw),
   // but float fixes then turn the output of the standard orchard (0.021 m -> 0.059 m): the prior
   // split between the T_W_G yaw and this one cannot be told apart from the fixes alone.
-  double gnss_odometry_yaw_sigma_deg = 0.0;
+  double odometry_yaw_sigma_deg = 0.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
   // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m
   // stays the per-fix weight of gnss_fusion: paper; as a floor it would claim 5 cm of drift per
   // keyframe, ten times what the estimate and the lio runs show.)
   double registration_drift_floor_m = 0.001;
+};
 
-  // IMU (sec. 2.1 (2)).
-  double imu_calibration_s = 3.0;  // static bias calibration, sec. 2.1 (2)
-  double imu_max_gap_s = 0.1;      // longer gaps between IMU samples are faults
+// IMU (sec. 2.1 (2)); keys fusion.imu_* and fusion.gravity_mps2.
+struct ImuConfig {
+  double calibration_s = 3.0;  // static bias calibration, sec. 2.1 (2)
+  double max_gap_s = 0.1;      // longer gaps between IMU samples are faults
   // Beyond the paper: the largest horizontal acceleration, averaged over a sweep, that a ground
-  // vehicle can have (tyre-ground friction mu g, mu < 1; odometry.cc, IMU plausibility).
-  double imu_max_horizontal_accel_mps2 = 9.81;
-  double gravity_mps2 = 9.80665;     // DLIO
-  double accel_bias_max_mps2 = 5.0;  // DLIO geo/abias_max
-  double gyro_bias_max_radps = 0.5;  // DLIO geo/gbias_max
+  // vehicle can have (tyre-ground friction mu g, mu < 1; odometry_imu.cc, IMU plausibility).
+  double max_horizontal_accel_mps2 = 9.81;
+  double gravity_mps2 = 9.80665;  // DLIO
+};
 
-  // Preprocessing (sec. 2.1 (1)) and subsampling (KISS-ICP: map at 0.5 v, registration 1.5 v).
+// Preprocessing (sec. 2.1 (1)), subsampling (KISS-ICP: map at 0.5 v, registration 1.5 v), the
+// local map and the keyframes (Algorithm 1).
+struct MapConfig {
   double self_box_m = 1.0;        // 1 m^3 box filter around the LiDAR, sec. 2.1 (1)
   double min_range_m = 0.5;       // KISS-ICP min_range
   double max_range_m = 60.0;      // r_max of Eq. (11); also the local-map radius (KISS-ICP)
   double voxel_size_m = 0.5;      // map voxel v (KISS-ICP uses max_range/100; orchards need finer)
   int max_points_per_voxel = 20;  // KISS-ICP max_points_per_voxel
   double deskew_bin_s = 0.0002;   // points share the deskew pose of their 0.2 ms time bin
-
-  // Registration (sec. 2.4, Eqs. 9-12).
-  int icp_max_iterations = 12;       // KISS-ICP: 500; the IMU/GNSS prior needs far fewer
-  double icp_convergence = 1e-4;     // KISS-ICP convergence_criterion (norm of the update)
-  double initial_threshold_m = 0.5;  // tau before any model deviation was seen (KISS-ICP: 2)
-  double range_noise_m = 0.1;        // delta_range of Eq. (12): range noise + map sampling
-  int min_correspondences = 30;      // fewer: registration failed, the prior is kept
-  // Beyond the paper: point-to-plane residuals on ground points, point-to-point elsewhere
-  // (fusion/registration.h explains the ground-ring bias it removes). false: pure Eq. (9).
-  bool ground_plane_residual = true;
-  GroundConfig ground;   // the ground classifier (fusion/ground.h), keys fusion.ground.*
-  bool parallel = true;  // ICP on TBB threads (same result for any thread count)
-
-  // Observer (sec. 2.5, Eq. 13), DLIO defaults geo/Kq, Kgb, Kp, Kv, Kab.
-  double gamma1 = 4.0;
-  double gamma2 = 1.0;
-  double gamma3 = 4.5;
-  double gamma4 = 11.25;
-  double gamma5 = 2.25;
-
-  // Keyframes (Algorithm 1) and the local map.
   double keyframe_distance_m = 5.0;     // Algorithm 1 keyframes, = d_G
   double keyframe_rotation_deg = 30.0;  // DLIO keyframe/threshD-like rotation threshold
   // Algorithm 1: the registration target S (sec. 2.4's voxel-grid local map) is built from the
   // keyframes near the robot. With true every registered scan enters it instead (KISS-ICP's
   // local map; mode lo always does this). Keyframes are the default: on the simulated standard
   // orchard (128 beams) both give the same accuracy and the keyframe map is 30 % faster per scan.
-  bool map_every_scan = false;
+  bool every_scan = false;
 };
 
-// Cross-field rules; each entry is one message.
+// The scenario keys stay flat (fusion.voxel_size_m, ...; VisitFields below); the C++ fields are
+// grouped by the stage that reads them, each default given once.
+struct Config {
+  Mode mode = Mode::kGlio;
+  GnssConfig gnss;
+  ImuConfig imu;
+  MapConfig map;
+  // Registration (sec. 2.4, Eqs. 9-12; fusion/registration.h): ICP, tau, ground residuals and
+  // TBB threads (same result for any thread count).
+  IcpConfig icp;
+  GroundConfig ground;  // the ground classifier (fusion/ground.h), keys fusion.ground.*
+  // Observer (sec. 2.5, Eq. 13; fusion/observer.h), DLIO defaults geo/Kq, Kgb, Kp, Kv, Kab.
+  ObserverGains observer;
+};
+
+// Single-key ranges (those VisitFields declares) and cross-field rules; each entry is one
+// message naming the key, e.g. "fusion.voxel_size_m: must be in [0.05, 5], got 0". Empty: valid.
 std::vector<std::string> Validate(const Config& config);
 
 // Scenario keys (protocol: worlds/world_config.h).
@@ -150,48 +148,48 @@ template <class V>
 void VisitFields(Config& c, V& v) {
   v.Choice("mode", &c.mode,
            {{"glio", Mode::kGlio}, {"lio", Mode::kLio}, {"lo", Mode::kLo}, {"gnss", Mode::kGnss}});
-  v.Value("gnss_health_distance_m", &c.gnss_health_distance_m, 0.1, 100.0);
-  v.Value("registration_check_m", &c.registration_check_m, 0.01, 10.0);
-  v.Value("gnss_min_satellites", &c.gnss_min_satellites, 0, 64);
-  v.Value("gnss_sigma_fixed_m", &c.gnss_sigma_fixed_m, 0.001, 10.0);
-  v.Value("gnss_sigma_float_m", &c.gnss_sigma_float_m, 0.001, 50.0);
-  v.Value("gnss_sigma_single_m", &c.gnss_sigma_single_m, 0.001, 100.0);
-  v.Value("registration_sigma_m", &c.registration_sigma_m, 0.001, 10.0);
-  v.Value("gnss_sync_s", &c.gnss_sync_s, 0.0, 1.0);
-  v.Value("gnss_velocity_kappa", &c.gnss_velocity_kappa, 0.0, 1.0);
-  v.Value("gnss_yaw_baseline_m", &c.gnss_yaw_baseline_m, 0.5, 1000.0);
-  v.Value("gnss_yaw_freeze_m", &c.gnss_yaw_freeze_m, 0.5, 10000.0);
-  v.Choice("gnss_fusion", &c.gnss_fusion,
+  v.Value("gnss_health_distance_m", &c.gnss.health_distance_m, 0.1, 100.0);
+  v.Value("registration_check_m", &c.gnss.registration_check_m, 0.01, 10.0);
+  v.Value("gnss_min_satellites", &c.gnss.min_satellites, 0, 64);
+  v.Value("gnss_sigma_fixed_m", &c.gnss.sigma_fixed_m, 0.001, 10.0);
+  v.Value("gnss_sigma_float_m", &c.gnss.sigma_float_m, 0.001, 50.0);
+  v.Value("gnss_sigma_single_m", &c.gnss.sigma_single_m, 0.001, 100.0);
+  v.Value("registration_sigma_m", &c.gnss.registration_sigma_m, 0.001, 10.0);
+  v.Value("gnss_sync_s", &c.gnss.sync_s, 0.0, 1.0);
+  v.Value("gnss_velocity_kappa", &c.gnss.velocity_kappa, 0.0, 1.0);
+  v.Value("gnss_yaw_baseline_m", &c.gnss.yaw_baseline_m, 0.5, 1000.0);
+  v.Value("gnss_yaw_freeze_m", &c.gnss.yaw_freeze_m, 0.5, 10000.0);
+  v.Choice("gnss_fusion", &c.gnss.fusion,
            {{"filter", GnssFusion::kFilter}, {"paper", GnssFusion::kPaper}});
-  v.Value("gnss_bias_tau_fixed_s", &c.gnss_bias_tau_fixed_s, 0.01, 3600.0);
-  v.Value("gnss_bias_tau_float_s", &c.gnss_bias_tau_float_s, 0.01, 3600.0);
-  v.Value("gnss_bias_tau_single_s", &c.gnss_bias_tau_single_s, 0.01, 3600.0);
-  v.Value("gnss_bias_fraction", &c.gnss_bias_fraction, 0.0, 0.99);
-  v.Value("gnss_latency_sigma_s", &c.gnss_latency_sigma_s, 0.0, 2.0);
-  v.Value("gnss_gate_chi2", &c.gnss_gate_chi2, 1.0, 1e6);
-  v.Value("gnss_adaptive_window", &c.gnss_adaptive_window, 1, 100000);
-  v.Value("gnss_realign_s", &c.gnss_realign_s, 1.0, 1e5);
-  v.Value("gnss_drift_scale_max", &c.gnss_drift_scale_max, 1.0, 1e6);
-  v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss_odometry_yaw_sigma_deg, 0.0, 30.0);
-  v.Value("registration_drift_floor_m", &c.registration_drift_floor_m, 0.0, 10.0);
-  v.Value("imu_calibration_s", &c.imu_calibration_s, 0.5, 30.0);
-  v.Value("imu_max_gap_s", &c.imu_max_gap_s, 0.001, 10.0);
-  v.Value("imu_max_horizontal_accel_mps2", &c.imu_max_horizontal_accel_mps2, 0.1, 1000.0);
-  v.Value("gravity_mps2", &c.gravity_mps2, 9.7, 9.9);
-  v.Value("accel_bias_max_mps2", &c.accel_bias_max_mps2, 0.0, 50.0);
-  v.Value("gyro_bias_max_radps", &c.gyro_bias_max_radps, 0.0, 10.0);
-  v.Value("self_box_m", &c.self_box_m, 0.0, 5.0);
-  v.Value("min_range_m", &c.min_range_m, 0.0, 100.0);
-  v.Value("max_range_m", &c.max_range_m, 1.0, 500.0);
-  v.Value("voxel_size_m", &c.voxel_size_m, 0.05, 5.0);
-  v.Value("max_points_per_voxel", &c.max_points_per_voxel, 1, 100);
-  v.Value("deskew_bin_s", &c.deskew_bin_s, 1e-6, 0.1);
-  v.Value("icp_max_iterations", &c.icp_max_iterations, 1, 500);
-  v.Value("icp_convergence", &c.icp_convergence, 1e-9, 1.0);
-  v.Value("initial_threshold_m", &c.initial_threshold_m, 0.01, 10.0);
-  v.Value("range_noise_m", &c.range_noise_m, 0.0, 5.0);
-  v.Value("min_correspondences", &c.min_correspondences, 3, 100000);
-  v.Flag("ground_plane_residual", &c.ground_plane_residual);
+  v.Value("gnss_bias_tau_fixed_s", &c.gnss.bias_tau_fixed_s, 0.01, 3600.0);
+  v.Value("gnss_bias_tau_float_s", &c.gnss.bias_tau_float_s, 0.01, 3600.0);
+  v.Value("gnss_bias_tau_single_s", &c.gnss.bias_tau_single_s, 0.01, 3600.0);
+  v.Value("gnss_bias_fraction", &c.gnss.bias_fraction, 0.0, 0.99);
+  v.Value("gnss_latency_sigma_s", &c.gnss.latency_sigma_s, 0.0, 2.0);
+  v.Value("gnss_gate_chi2", &c.gnss.gate_chi2, 1.0, 1e6);
+  v.Value("gnss_adaptive_window", &c.gnss.adaptive_window, 1, 100000);
+  v.Value("gnss_realign_s", &c.gnss.realign_s, 1.0, 1e5);
+  v.Value("gnss_drift_scale_max", &c.gnss.drift_scale_max, 1.0, 1e6);
+  v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss.odometry_yaw_sigma_deg, 0.0, 30.0);
+  v.Value("registration_drift_floor_m", &c.gnss.registration_drift_floor_m, 0.0, 10.0);
+  v.Value("imu_calibration_s", &c.imu.calibration_s, 0.5, 30.0);
+  v.Value("imu_max_gap_s", &c.imu.max_gap_s, 0.001, 10.0);
+  v.Value("imu_max_horizontal_accel_mps2", &c.imu.max_horizontal_accel_mps2, 0.1, 1000.0);
+  v.Value("gravity_mps2", &c.imu.gravity_mps2, 9.7, 9.9);
+  v.Value("accel_bias_max_mps2", &c.observer.accel_bias_max_mps2, 0.0, 50.0);
+  v.Value("gyro_bias_max_radps", &c.observer.gyro_bias_max_radps, 0.0, 10.0);
+  v.Value("self_box_m", &c.map.self_box_m, 0.0, 5.0);
+  v.Value("min_range_m", &c.map.min_range_m, 0.0, 100.0);
+  v.Value("max_range_m", &c.map.max_range_m, 1.0, 500.0);
+  v.Value("voxel_size_m", &c.map.voxel_size_m, 0.05, 5.0);
+  v.Value("max_points_per_voxel", &c.map.max_points_per_voxel, 1, 100);
+  v.Value("deskew_bin_s", &c.map.deskew_bin_s, 1e-6, 0.1);
+  v.Value("icp_max_iterations", &c.icp.max_iterations, 1, 500);
+  v.Value("icp_convergence", &c.icp.convergence, 1e-9, 1.0);
+  v.Value("initial_threshold_m", &c.icp.initial_threshold_m, 0.01, 10.0);
+  v.Value("range_noise_m", &c.icp.range_noise_m, 0.0, 5.0);
+  v.Value("min_correspondences", &c.icp.min_correspondences, 3, 100000);
+  v.Flag("ground_plane_residual", &c.icp.ground_plane_residual);
   v.Section("ground", [&] {
     v.Value("cell_m", &c.ground.cell_m, 0.1, 10.0);
     v.Value("band_m", &c.ground.band_m, 0.01, 2.0);
@@ -200,15 +198,15 @@ void VisitFields(Config& c, V& v) {
     v.Value("normal_cell_m", &c.ground.normal_cell_m, 0.5, 50.0);
     v.Value("max_tilt_deg", &c.ground.max_tilt_deg, 0.0, 89.0);
   });
-  v.Flag("parallel", &c.parallel);
-  v.Value("gamma1", &c.gamma1, 0.0, 100.0);
-  v.Value("gamma2", &c.gamma2, 0.0, 100.0);
-  v.Value("gamma3", &c.gamma3, 0.0, 100.0);
-  v.Value("gamma4", &c.gamma4, 0.0, 100.0);
-  v.Value("gamma5", &c.gamma5, 0.0, 100.0);
-  v.Value("keyframe_distance_m", &c.keyframe_distance_m, 0.5, 100.0);
-  v.Value("keyframe_rotation_deg", &c.keyframe_rotation_deg, 1.0, 180.0);
-  v.Flag("map_every_scan", &c.map_every_scan);
+  v.Flag("parallel", &c.icp.parallel);
+  v.Value("gamma1", &c.observer.gamma1, 0.0, 100.0);
+  v.Value("gamma2", &c.observer.gamma2, 0.0, 100.0);
+  v.Value("gamma3", &c.observer.gamma3, 0.0, 100.0);
+  v.Value("gamma4", &c.observer.gamma4, 0.0, 100.0);
+  v.Value("gamma5", &c.observer.gamma5, 0.0, 100.0);
+  v.Value("keyframe_distance_m", &c.map.keyframe_distance_m, 0.5, 100.0);
+  v.Value("keyframe_rotation_deg", &c.map.keyframe_rotation_deg, 1.0, 180.0);
+  v.Flag("map_every_scan", &c.map.every_scan);
 }
 
 }  // namespace fusion

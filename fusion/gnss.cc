@@ -66,9 +66,9 @@ GnssReject CheckGnssStatus(const GnssFix& fix, int min_satellites) {
 }
 
 double GnssSigma(const Config& config, const GnssFix& fix) {
-  double floor_m = config.gnss_sigma_single_m;
-  if (fix.status == GnssStatus::kFixed) floor_m = config.gnss_sigma_fixed_m;
-  if (fix.status == GnssStatus::kFloat) floor_m = config.gnss_sigma_float_m;
+  double floor_m = config.gnss.sigma_single_m;
+  if (fix.status == GnssStatus::kFixed) floor_m = config.gnss.sigma_fixed_m;
+  if (fix.status == GnssStatus::kFloat) floor_m = config.gnss.sigma_float_m;
   const double var = std::max(fix.position_cov_enu_m2(0, 0), fix.position_cov_enu_m2(1, 1));
   const double reported = std::isfinite(var) && var > 0.0 ? std::sqrt(var) : 0.0;
   return std::max(floor_m, reported);

@@ -7,14 +7,15 @@
 
 namespace fusion {
 
+// Gains of Eq. (13), DLIO defaults geo/Kq, Kgb, Kp, Kv, Kab, and the bias bounds.
 struct ObserverGains {
-  double gamma1 = 4.0;    // attitude
-  double gamma2 = 1.0;    // gyro bias
-  double gamma3 = 4.5;    // position
-  double gamma4 = 11.25;  // velocity
-  double gamma5 = 2.25;   // accelerometer bias
-  double accel_bias_max_mps2 = 5.0;
-  double gyro_bias_max_radps = 0.5;
+  double gamma1 = 4.0;               // attitude
+  double gamma2 = 1.0;               // gyro bias
+  double gamma3 = 4.5;               // position
+  double gamma4 = 11.25;             // velocity
+  double gamma5 = 2.25;              // accelerometer bias
+  double accel_bias_max_mps2 = 5.0;  // DLIO geo/abias_max
+  double gyro_bias_max_radps = 0.5;  // DLIO geo/gbias_max
 };
 
 // The estimated state X = [p, q, v, b_a, b_w] (T_W_G is kept by the GNSS alignment).

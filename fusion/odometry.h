@@ -9,7 +9,7 @@
 //   odo.LatestPose();   // IMU-rate pose
 //
 // Frames: the world W has its origin at the body pose at the end of the static IMU calibration
-// (the first `imu_calibration_s` of IMU data; the robot must stand still), z against gravity
+// (the first `fusion.imu_calibration_s` of IMU data; the robot must stand still), z against gravity
 // (roll/pitch from the accelerometer) and yaw 0 along the body's initial heading. In mode lo W is
 // the body pose at the first scan. T_world_enu maps the Gauss-Krueger ENU plane (origin at the
 // first usable fix) into W; its yaw is estimated from the tracks (see fusion/gnss.h).
@@ -132,7 +132,7 @@ struct FaultCounters {
   int registration_failures = 0;
   int scans_before_init = 0;
   // Sweeps whose accelerometer changed the horizontal velocity faster than a ground vehicle can
-  // (Config::imu_max_horizontal_accel_mps2: a spike, shock or glitch); predicted with the
+  // (ImuConfig::max_horizontal_accel_mps2: a spike, shock or glitch); predicted with the
   // velocity held.
   int imu_inconsistent = 0;
   // Sweeps that started more than half a sweep after the previous one ended (lost scans).
@@ -156,12 +156,29 @@ struct GnssCounters {
   int restarts = 0;               // mode gnss: restarts from the fixes after losing them
 };
 
+// What AddGnss did with a fix.
+enum class GnssOutcome {
+  kAccepted,    // passed the checks: it enters the prior, observer, tracks or filter
+  kRejected,    // failed a check (GnssFixDecision::reason)
+  kOutOfOrder,  // not after the previous fix (FaultCounters::out_of_order_gnss)
+  kIgnored,     // the mode reads no GNSS (lio, lo)
+};
+
+struct GnssFixDecision {
+  GnssOutcome outcome = GnssOutcome::kIgnored;
+  GnssReject reason = GnssReject::kNone;  // of kRejected
+  bool accepted() const { return outcome == GnssOutcome::kAccepted; }
+};
+
 class Odometry {
  public:
+  // Throws std::invalid_argument naming the key if Validate(config) finds an error.
   Odometry(const Config& config, const Extrinsics& extrinsics);
 
   void AddImu(const ImuSample& s);
-  void AddGnss(const GnssFix& f);
+  // Sec. 2.1 (3) and Eqs. (3)-(5): the fix's checks; the decision (also counted in
+  // GnssCounts() and the next ScanRecord).
+  GnssFixDecision AddGnss(const GnssFix& f);
   void AddScan(const PointCloud& c);
   // Processes a scan still waiting for IMU data (IMU extrapolated to its end).
   void Flush();
@@ -189,18 +206,74 @@ class Odometry {
     double sigma_m = 1.0;
     GnssStatus status = GnssStatus::kNone;
   };
+  // The prediction of a sweep (sec. 2.3): its end state and pose after the GNSS prior of
+  // Eq. (7), and the fix that prior took (gnss_fusion: paper).
+  struct SweepPrior {
+    NavState end;
+    Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+    const AcceptedFix* fix = nullptr;         // the sweep's latest fix (nullptr: none)
+    std::optional<Eigen::Vector3d> gnss_end;  // its body position in W carried to the sweep end
+    double gnss_weight = 0.0;                 // its weight in the observer input
+  };
+  // The outcome of the scan-to-map registration (sec. 2.4).
+  struct SweepRegistration {
+    Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();  // the prior without one
+    bool registered = false;
+    bool empty = false;  // fewer map-resolution points than min_correspondences
+  };
 
   bool UsesImu() const { return config_.mode != Mode::kLo; }
   bool UsesGnss() const { return config_.mode == Mode::kGlio || config_.mode == Mode::kGnss; }
   bool UsesLidar() const { return config_.mode != Mode::kGnss; }
   // glio with gnss_fusion: filter: GNSS corrects the output frame only (fusion/gnss_filter.h).
   bool FiltersGnss() const {
-    return config_.mode == Mode::kGlio && config_.gnss_fusion == GnssFusion::kFilter;
+    return config_.mode == Mode::kGlio && config_.gnss.fusion == GnssFusion::kFilter;
   }
   // The odometry frame O -> W: the filter's drift correction (identity otherwise).
   Eigen::Isometry3d OutputCorrection() const;
   // ENU -> W as currently estimated.
   Eigen::Isometry3d WorldFromEnu() const;
+
+  // Stages of ProcessScan (odometry_stages.cc, odometry_gnss.cc), in the order of Algorithm 1.
+  // The record of a sweep: its times, sizes and the faults and fixes since the previous one.
+  ScanRecord BeginRecord(const PointCloud& cloud, double t_end);
+  // Out-of-order sweeps (recorded, false) and lost sweeps (kFaultLidarGap).
+  bool CheckSweepOrder(const PointCloud& cloud, double t_end, double t_prev, ScanRecord* rec);
+  // Sec. 2.1 (1): filtered points (idx_filtered_) and the map-resolution subsample (idx_map_).
+  void FilterScan(const PointCloud& cloud, ScanRecord* rec);
+  // Sec. 2.3: the sweep's trajectory (Eq. 6, trajectory_) and the GNSS prior (Eq. 7).
+  SweepPrior PredictSweep(double t_prev, double t_end, ScanRecord* rec);
+  // Eq. (7) with the sweep's latest fix `prior->fix`: the trajectory shifted toward it.
+  void ApplyGnssPrior(double t_end, bool hold_velocity, SweepPrior* prior);
+  // Registration-resolution subsample (source_world_) and its ground normals (source_normals_).
+  void SubsampleForRegistration(const Eigen::Isometry3d& T_prior, ScanRecord* rec);
+  // Sec. 2.4, Eqs. (9)-(12): scan-to-map ICP from the prior with the adaptive threshold.
+  SweepRegistration RegisterScan(const Eigen::Isometry3d& T_prior, ScanRecord* rec);
+  // Sec. 2.5: the observer's measured pose, the rho check against GNSS and the GNSS weighting.
+  Eigen::Isometry3d MeasuredPose(const SweepPrior& prior,
+                                 const SweepRegistration& reg,
+                                 ScanRecord* rec);
+  // Eq. (13): the observer (lo: the measured pose is the state).
+  void UpdateObserver(const SweepPrior& prior,
+                      const Eigen::Isometry3d& T_meas,
+                      double t_end,
+                      double dt_plus,
+                      bool measured);
+  // Algorithm 1 lines 14-15: the deskewed scan into W, keyframes and the local map; true if
+  // the sweep became a keyframe.
+  bool UpdateMaps(const Eigen::Isometry3d& T_meas,
+                  const Eigen::Isometry3d& T_prior,
+                  double t_end,
+                  ScanRecord* rec);
+  // T_W_G from the tracks, or with gnss_fusion: filter the GNSS filter; drops old fixes.
+  void UpdateWorldFromEnu(const SweepPrior& prior,
+                          const SweepRegistration& reg,
+                          const Eigen::Isometry3d& T_meas,
+                          double t_prev,
+                          double t_end,
+                          bool keyframe,
+                          ScanRecord* rec);
+
   // gnss_fusion: filter, after registration: drift at a keyframe and the sweep's fixes.
   // `drifted`: a keyframe was added or the sweep did not register (drift from reg_cov_ about
   // `sensor_odom`).
@@ -210,6 +283,8 @@ class Odometry {
                         bool drifted,
                         const Eigen::Vector3d& sensor_odom,
                         ScanRecord* rec);
+  // gnss_fusion: filter: the GNSS filter started from the tracks' first T_W_G.
+  void StartGnssFilter(double t_end);
   // reg_cov_ from a registration covariance about the sensor, floored; the record's registration
   // sigmas (if given).
   void StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov, ScanRecord* rec);
@@ -236,6 +311,16 @@ class Odometry {
   // Adds this sweep's fixes to the T_W_G alignment (tracks of the odometry or, in mode gnss,
   // the dead-reckoned heading track).
   void AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end);
+  // The antenna position `p_ant` replaced by the heading-dead-reckoned track (false: the fix did
+  // not move far enough for a step, skip it).
+  bool DeadReckonAntenna(const AcceptedFix& f,
+                         const Eigen::Isometry3d& T_wb,
+                         Eigen::Vector3d* p_ant);
+  // Eqs. (4)-(5): the origin of T_W_G and the health check of an accepted-status fix against
+  // the prediction (kNone: healthy).
+  GnssReject CheckFixAgainstPrediction(const AcceptedFix& a, double t_s);
+  // Counts a rejected fix of the sweep and returns the decision.
+  GnssFixDecision RejectFix(GnssReject reason);
   void FinishCalibration(double t_s);
   void PropagateLive(const ImuSample& s);
   // `t_end_s`: ScanEnd(c), computed once by AddScan.
@@ -246,7 +331,7 @@ class Odometry {
                           ImuTrajectory* traj,
                           bool hold_velocity = false) const;
   // The IMU-integrated sweep from `start` to `end` changes the horizontal velocity faster than a
-  // ground vehicle can (Config::imu_max_horizontal_accel_mps2).
+  // ground vehicle can (ImuConfig::max_horizontal_accel_mps2).
   bool ImplausibleVelocityChange(const NavState& start, const NavState& end) const;
   void BuildConstantVelocityTrajectory(double t_end_s, ImuTrajectory* traj) const;
   // GNSS body position in W at time t from a fix (lever arm removed with the attitude at t).
@@ -259,8 +344,6 @@ class Odometry {
 
   Config config_;
   Extrinsics extrinsics_;
-  ObserverGains gains_;
-  IcpConfig icp_config_;
   Eigen::Vector3d gravity_world_mps2_;
 
   // Estimator state.

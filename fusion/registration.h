@@ -22,12 +22,19 @@
 
 namespace fusion {
 
+// Registration settings (sec. 2.4, Eqs. 9-12), keys fusion.icp_* and others (config.h).
 struct IcpConfig {
-  int max_iterations = 12;
-  double convergence = 1e-4;  // stop when the update's norm is below this
-  int min_correspondences = 30;
+  int max_iterations = 12;       // KISS-ICP: 500; the IMU/GNSS prior needs far fewer
+  double convergence = 1e-4;     // KISS-ICP convergence_criterion (norm of the update)
+  int min_correspondences = 30;  // fewer: registration failed, the prior is kept
   // Correspondences of blocks of points on TBB threads (the same result with any thread count).
   bool parallel = true;
+  // Of the odometry (not read by AlignPointsToMap):
+  double initial_threshold_m = 0.5;  // tau before any model deviation was seen (KISS-ICP: 2)
+  double range_noise_m = 0.1;        // delta_range of Eq. (12): range noise + map sampling
+  // Beyond the paper: point-to-plane residuals on ground points, point-to-point elsewhere
+  // (the ground-ring bias explained above). false: pure Eq. (9).
+  bool ground_plane_residual = true;
 };
 
 struct IcpResult {

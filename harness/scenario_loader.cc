@@ -136,7 +136,7 @@ std::vector<std::string> ValidateRun(const Scenario& s) {
   if (!name_error.empty()) errors.push_back(name_error);
   // The core gives its first pose after the static IMU calibration and needs a few scans more
   // for the three poses an se3 alignment takes: a shorter run has nothing to score.
-  const double min_duration_s = s.fusion.imu_calibration_s + kScansToScore / s.lidar.rate_hz;
+  const double min_duration_s = s.fusion.imu.calibration_s + kScansToScore / s.lidar.rate_hz;
   if (!(s.duration_s >= min_duration_s)) {
     errors.push_back(fmt::format(
         "duration_s must be at least fusion.imu_calibration_s + {} LiDAR periods = {} s (the "

@@ -58,9 +58,9 @@ TEST(Gnss, StatusSigmaFloorsCovariance) {
   GnssFix f;
   f.position_cov_enu_m2 = Eigen::Matrix3d::Identity() * 1e-6;
   f.status = GnssStatus::kFixed;
-  EXPECT_DOUBLE_EQ(GnssSigma(c, f), c.gnss_sigma_fixed_m);
+  EXPECT_DOUBLE_EQ(GnssSigma(c, f), c.gnss.sigma_fixed_m);
   f.status = GnssStatus::kFloat;
-  EXPECT_DOUBLE_EQ(GnssSigma(c, f), c.gnss_sigma_float_m);
+  EXPECT_DOUBLE_EQ(GnssSigma(c, f), c.gnss.sigma_float_m);
   f.position_cov_enu_m2 = Eigen::Matrix3d::Identity() * 4.0;
   EXPECT_DOUBLE_EQ(GnssSigma(c, f), 2.0);
 }

@@ -62,7 +62,7 @@ TEST(Odometry, GlioDrivesThroughOrchardWithinFewCentimetres) {
   const ScanRecord& r = odo.LastRecord();
   EXPECT_GT(r.correspondences, 100);
   EXPECT_GT(r.tau_m, 0.0);
-  EXPECT_LE(r.icp_iterations, Config{}.icp_max_iterations);
+  EXPECT_LE(r.icp_iterations, Config{}.icp.max_iterations);
 }
 
 // Mode gnss: the IMU-propagated fixes, no LiDAR. With exact fixes it follows them (the error is
@@ -165,7 +165,7 @@ TEST(Odometry, ImuSpikeIsDetectedAndTheVelocityReEstimated) {
   EXPECT_LT(MaxErrorAfter(checked, s.traj, 8.0), 0.25);
   EXPECT_LT(MaxErrorAfter(checked, s.traj, 9.0), 0.1);  // recovered within a second
 
-  c.imu_max_horizontal_accel_mps2 = 1000.0;  // check off
+  c.imu.max_horizontal_accel_mps2 = 1000.0;  // check off
   Odometry unchecked(c, s.ex);
   SpikedImu b{&unchecked, 8.0, 8.05, 50.0};
   testing::RunSequence(&b, s.scene, s.traj, s.ex, s.lidar, 14.0, 200.0, 0.0, ExactGnss(s));

@@ -1,0 +1,169 @@
+// T_W_G and the GNSS filter of the GLIO odometry (beyond the paper): the alignment pairs of the
+// tracks (fusion/gnss.h), the heading-dead-reckoned track, the GNSS filter of gnss_fusion: filter
+// (fusion/gnss_filter.h), and mode gnss's sweep without LiDAR.
+#include <algorithm>
+
+#include "common/units.h"
+#include "fusion/odometry.h"
+#include "fusion/odometry_internal.h"
+
+namespace fusion {
+
+void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end) {
+  for (const AcceptedFix& f : fixes_) {
+    if (!InSweep(f, t_prev, t_end)) continue;
+    const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
+    Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
+    if (!UsesLidar() || (FiltersGnss() && config_.gnss.odometry_yaw_sigma_deg > 0.0)) {
+      if (!DeadReckonAntenna(f, T_wb, &p_ant)) continue;
+    }
+    alignment_.AddPair(f.p_enu_antenna, p_ant, f.sigma_m, config_.gnss.yaw_baseline_m,
+                       config_.gnss.yaw_freeze_m);
+  }
+}
+
+bool Odometry::DeadReckonAntenna(const AcceptedFix& f,
+                                 const Eigen::Isometry3d& T_wb,
+                                 Eigen::Vector3d* p_ant) {
+  // The antenna track dead-reckoned along the body's heading (x forward) with the fixes' step
+  // lengths, valid for a vehicle driving forwards. Mode gnss has no other track. For the
+  // filter (with gnss_odometry_yaw_sigma_deg > 0) it gives T_W_G in the body's frame rather
+  // than the odometry track's: a LiDAR-body yaw calibration error turns the registered track
+  // but not the heading (field preset: 0.5 deg turned the track 0.57 deg, 1 m of lateral
+  // error over 100 m), and the filter's odometry yaw takes the difference.
+  // A step is taken once the fix moved kDrStepM: the white noise of the fixes lengthens a
+  // step by about sigma^2 / (2 step), under 1 % for float fixes over a metre.
+  constexpr double kDrStepM = 1.0;
+  if (!dr_started_) {
+    dr_world_ = *p_ant;
+    dr_prev_enu_ = f.p_enu_antenna;
+    dr_started_ = true;
+  } else {
+    const double step = (f.p_enu_antenna - dr_prev_enu_).head<2>().norm();
+    if (step < kDrStepM) return false;
+    Eigen::Vector3d heading = T_wb.linear().col(0);
+    heading.z() = 0.0;
+    if (heading.norm() > 1e-9) heading.normalize();
+    dr_world_ += heading * step;
+    dr_world_.z() = p_ant->z();
+    dr_prev_enu_ = f.p_enu_antenna;
+  }
+  *p_ant = dr_world_;
+  return true;
+}
+
+void Odometry::StartGnssFilter(double t_end) {
+  // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
+  // over the track length (a lateral error sigma at each end of the baseline).
+  GnssFilterConfig fc;
+  fc.bias_tau_s = {1.0, config_.gnss.bias_tau_single_s, config_.gnss.bias_tau_float_s,
+                   config_.gnss.bias_tau_fixed_s};
+  fc.bias_fraction = config_.gnss.bias_fraction;
+  fc.latency_sigma_s = config_.gnss.latency_sigma_s;
+  fc.gate_chi2 = config_.gnss.gate_chi2;
+  fc.adaptive_window = config_.gnss.adaptive_window;
+  fc.realign_s = config_.gnss.realign_s;
+  fc.drift_scale_max = config_.gnss.drift_scale_max;
+  fc.alignment_sigma_m = alignment_.sigma_m();
+  fc.alignment_sigma_rad =
+      std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
+  fc.odometry_yaw_sigma_rad = config_.gnss.odometry_yaw_sigma_deg * glio::units::kPi / 180.0;
+  filter_ = GnssFilter(fc);
+  filter_.Initialize(t_end);
+  filter_T_world_enu0_ = alignment_.T_world_enu();
+}
+
+void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
+                                double t_prev,
+                                double t_end,
+                                bool drifted,
+                                const Eigen::Vector3d& sensor_odom,
+                                ScanRecord* rec) {
+  if (!filter_.initialized()) {
+    AddAlignmentPairs(correction, t_prev, t_end);
+    if (alignment_.has_yaw()) StartGnssFilter(t_end);
+    return;
+  }
+  const Eigen::Vector3d lever = extrinsics_.T_body_antenna.translation();
+  for (const AcceptedFix& f : fixes_) {
+    if (!InSweep(f, t_prev, t_end)) continue;
+    const NavState at = trajectory_.At(f.t_s);
+    const Eigen::Isometry3d T_wb = correction * at.T_world_body();
+    const GnssDecision d = filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna,
+                                          T_wb * lever, correction.linear() * at.v_world_body,
+                                          f.status, f.sigma_m, reg_cov_.topLeftCorner<3, 3>());
+    rec->gnss_nis = filter_.last_nis();
+    gnss_counts_.realignments = filter_.realignments();
+    gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
+    gnss_counts_.latency_s = filter_.latency_s();
+    if (d == GnssDecision::kAccepted) {
+      ++rec->gnss_filter_accepted;
+      ++gnss_counts_.used;
+      rec->gnss_used = true;
+      continue;
+    }
+    ++rec->gnss_filter_rejected;
+    if (d == GnssDecision::kRejectedInnovation) {
+      ++gnss_counts_.rejected_innovation;
+      rec->gnss_last_reject = GnssReject::kInnovation;
+    } else {
+      ++gnss_counts_.rejected_displacement;
+      rec->gnss_last_reject = GnssReject::kDisplacement;
+    }
+  }
+  if (drifted) {
+    Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+    q.topLeftCorner<3, 3>() = reg_cov_.topLeftCorner<3, 3>();
+    q.topRightCorner<3, 1>() = reg_cov_.block<3, 1>(0, 5);
+    q.bottomLeftCorner<1, 3>() = reg_cov_.block<1, 3>(5, 0);
+    q(3, 3) = reg_cov_(5, 5);
+    filter_.AddDrift(q, sensor_odom);
+  }
+}
+
+std::optional<Eigen::Vector3d> Odometry::GnssOnlyPosition(double t_prev, double t_end) const {
+  if (!alignment_.has_yaw()) return std::nullopt;
+  const AcceptedFix* fix = LatestFix(t_prev, t_end);
+  if (fix == nullptr) return std::nullopt;
+  const NavState at_fix = trajectory_.At(fix->t_s);
+  const Eigen::Vector3d g = GnssBodyInWorld(*fix, at_fix.q_world_body);
+  // Carried to the sweep end by the IMU trajectory.
+  return g + (trajectory_.At(t_end).p_world_body - at_fix.p_world_body);
+}
+
+void Odometry::ProcessGnssOnly(double t_prev, double t_end, Clock::time_point t0, ScanRecord* rec) {
+  // Mode gnss: the IMU trajectory (Eq. 6) and, where a fix passed the checks, the observer of
+  // Eq. (13) with the GNSS position and the propagated attitude (only the translation branch
+  // moves: the IMU-propagated GNSS positions).
+  BuildImuTrajectory(observer_.nav, t_end, &trajectory_);
+  const NavState prior_end = trajectory_.At(t_end);
+  const std::optional<Eigen::Vector3d> g = GnssOnlyPosition(t_prev, t_end);
+  observer_.nav = prior_end;
+  if (g && gnss_lost_ && fixes_.size() >= 2) {
+    // Restart from the fixes: the position, and the velocity of the last two fixes.
+    const AcceptedFix& last = fixes_.back();
+    const AcceptedFix& before = fixes_[fixes_.size() - 2];
+    if (last.t_s - before.t_s > 1e-3 && last.t_s - before.t_s < 1.0) {
+      observer_.nav.p_world_body = *g;
+      observer_.nav.v_world_body = WorldFromEnu().linear() *
+                                   (last.p_enu_antenna - before.p_enu_antenna) /
+                                   (last.t_s - before.t_s);
+      observer_.accel_bias_mps2 = calibration_.accel_bias_mps2;
+      gnss_lost_ = false;
+      ++gnss_counts_.restarts;
+    }
+  }
+  if (g) {
+    Eigen::Isometry3d T_meas = prior_end.T_world_body();
+    T_meas.translation() = *g;
+    ObserverUpdate(config_.observer, T_meas, t_end - t_prev, &observer_);
+    rec->gnss_used = true;
+    rec->gnss_weight = 1.0;
+    ++gnss_counts_.used;
+  }
+  AddAlignmentPairs(Eigen::Isometry3d::Identity(), t_prev, t_end);
+  while (!fixes_.empty() && fixes_.front().t_s < t_end - 1.0) fixes_.pop_front();
+  PublishScan(t_end, false, t0, Clock::now(), rec);
+}
+
+}  // namespace fusion
