@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fusion/config.h"
+#include "fusion/gnss_reject.h"
 #include "fusion/types.h"
 
 namespace fusion {
@@ -32,19 +33,6 @@ class GaussKruger {
   double x0_m_ = 0.0;
   double y0_m_ = 0.0;
 };
-
-// Why a fix was not used.
-enum class GnssReject {
-  kNone = 0,
-  kNoFix,
-  kFewSatellites,
-  kHealthDistance,
-  kNotAligned,
-  kStale,
-  kInnovation,    // gnss_filter.h: innovation chi^2 against the prediction
-  kDisplacement,  // gnss_filter.h: displacement chi^2 against the odometry's
-};
-const char* ToString(GnssReject r);
 
 // Sec. 2.1 (3): a fix without a solution or with fewer than `min_satellites` is discarded.
 GnssReject CheckGnssStatus(const GnssFix& fix, int min_satellites);

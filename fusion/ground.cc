@@ -22,6 +22,42 @@ constexpr double kMinSpreadSq = 0.5 * 0.5;
 constexpr double kMaxThicknessRatio = 0.25 * 0.25;
 constexpr float kRefitBand = 0.05f;
 
+// Per fine column (`side` x `side`, lowest point per column, infinite if empty): whether ground
+// continues into one of its 8 neighbours, i.e. one has its lowest point within `step`.
+void MarkSupportedColumns(const std::vector<float>& lowest,
+                          int side,
+                          float step,
+                          std::vector<std::uint8_t>* supported) {
+  supported->assign(lowest.size(), 0);
+  for (int j = 1; j + 1 < side; ++j) {
+    for (int i = 1; i + 1 < side; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j * side + i);
+      const float z = lowest[c];
+      if (!std::isfinite(z)) continue;
+      int neighbours = 0;
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const float zn = lowest[static_cast<std::size_t>((j + dj) * side + i + di)];
+          neighbours += std::abs(zn - z) < step;  // false for empty (infinite) columns
+        }
+      }
+      (*supported)[c] = neighbours >= 1;
+    }
+  }
+}
+
+// The scan's plane from its fitted normal: up when the fit failed (zero), zero when steeper
+// than the largest tilt.
+Eigen::Vector3f ScanPlaneNormal(Eigen::Vector3f fitted, float min_cos_tilt) {
+  if (fitted.isZero()) {
+    fitted = Eigen::Vector3f::UnitZ();
+  } else if (fitted.z() < min_cos_tilt) {
+    fitted.setZero();
+  }
+  return fitted;
+}
+
 }  // namespace
 
 GroundClassifier::GroundClassifier(const GroundConfig& config)
@@ -77,7 +113,8 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
   up_ = body_up_world;
   const float cell = static_cast<float>(config_.cell_m);
   const int per_coarse = std::max(1, static_cast<int>(std::lround(config_.normal_cell_m / cell)));
-  coarse_side_ = std::max(1, static_cast<int>(std::ceil(2.0f * max_range_m / (cell * per_coarse))));
+  coarse_side_ = std::max(
+      1, static_cast<int>(std::ceil(2.0f * max_range_m / (cell * static_cast<float>(per_coarse)))));
   fine_side_ = coarse_side_ * per_coarse;
   half_extent_ = 0.5f * static_cast<float>(fine_side_) * cell;
   inv_fine_ = 1.0f / cell;
@@ -96,24 +133,7 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
       lowest = std::min(lowest, p.z());
     }
   }
-  supported_.assign(lowest_.size(), 0);
-  const float step = static_cast<float>(config_.step_m);
-  for (int j = 1; j + 1 < fine_side_; ++j) {
-    for (int i = 1; i + 1 < fine_side_; ++i) {
-      const std::size_t c = static_cast<std::size_t>(j * fine_side_ + i);
-      const float z = lowest_[c];
-      if (!std::isfinite(z)) continue;
-      int neighbours = 0;
-      for (int dj = -1; dj <= 1; ++dj) {
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0) continue;
-          const float zn = lowest_[static_cast<std::size_t>((j + dj) * fine_side_ + i + di)];
-          neighbours += std::abs(zn - z) < step;  // false for empty (infinite) columns
-        }
-      }
-      supported_[c] = neighbours >= 1;
-    }
-  }
+  MarkSupportedColumns(lowest_, fine_side_, static_cast<float>(config_.step_m), &supported_);
   // Plane fits per coarse cell, twice. The first takes the points within kRefitBand of their
   // column's lowest point (the feet of trunks and low clutter in the band would tilt it), the
   // second the ground points within kRefitBand of the first plane.
@@ -150,12 +170,7 @@ void GroundClassifier::Estimate(const std::vector<Eigen::Vector3f>& points_world
     all.Add(d.cast<double>());
   }
   // The scan's plane; up when its ground points do not fix one; none when it is too steep.
-  scan_normal_ = FitNormal(all);
-  if (scan_normal_.isZero()) {
-    scan_normal_ = Eigen::Vector3f::UnitZ();
-  } else if (scan_normal_.z() < min_cos_tilt_) {
-    scan_normal_.setZero();
-  }
+  scan_normal_ = ScanPlaneNormal(FitNormal(all), min_cos_tilt_);
   for (std::size_t c = 0; c < num_coarse; ++c) {
     const Eigen::Vector3f n =
         planes_[c].isZero() ? Eigen::Vector3f::Zero() : FitNormal(coarse_sums_[c]);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "fusion/deskew.h"
+#include "fusion/odometry_impl.h"
 #include "fusion/odometry_internal.h"
 
 namespace fusion {
@@ -50,6 +51,29 @@ const Config& Validated(const Config& config) {
 }  // namespace
 
 Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
+    : impl_(std::make_unique<Impl>(config, extrinsics)) {}
+Odometry::~Odometry() = default;
+Odometry::Odometry(Odometry&&) noexcept = default;
+Odometry& Odometry::operator=(Odometry&&) noexcept = default;
+
+void Odometry::AddImu(const ImuSample& s) { impl_->AddImu(s); }
+GnssFixDecision Odometry::AddGnss(const GnssFix& f) { return impl_->AddGnss(f); }
+void Odometry::AddScan(const PointCloud& c) { impl_->AddScan(c); }
+void Odometry::Flush() { impl_->Flush(); }
+StampedPose Odometry::LatestPose() const { return impl_->LatestPose(); }
+std::vector<Eigen::Vector3d> Odometry::DeskewedScan() const { return impl_->DeskewedScan(); }
+const State& Odometry::state() const { return impl_->state_; }
+const std::vector<StampedPose>& Odometry::ScanPoses() const { return impl_->scan_poses_; }
+const ScanRecord& Odometry::LastRecord() const { return impl_->last_record_; }
+const std::vector<ScanRecord>& Odometry::Records() const { return impl_->records_; }
+const KeyframeMap& Odometry::Keyframes() const { return impl_->keyframes_; }
+const VoxelMap& Odometry::LocalMap() const { return impl_->map_; }
+const FaultCounters& Odometry::Faults() const { return impl_->faults_; }
+const GnssCounters& Odometry::GnssCounts() const { return impl_->gnss_counts_; }
+const GnssFilter& Odometry::GnssFilterState() const { return impl_->filter_; }
+const Config& Odometry::config() const { return impl_->config_; }
+
+Odometry::Impl::Impl(const Config& config, const Extrinsics& extrinsics)
     : config_(Validated(config)),
       extrinsics_(extrinsics),
       gravity_world_mps2_(0.0, 0.0, -config.imu.gravity_mps2),
@@ -60,16 +84,16 @@ Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
                  config.icp.initial_threshold_m,
                  config.mode == Mode::kLo ? 0.1 : 0.0) {}
 
-Eigen::Isometry3d Odometry::OutputCorrection() const {
+Eigen::Isometry3d Odometry::Impl::OutputCorrection() const {
   return filter_.initialized() ? filter_.Correction() : Eigen::Isometry3d::Identity();
 }
 
-Eigen::Isometry3d Odometry::WorldFromEnu() const {
+Eigen::Isometry3d Odometry::Impl::WorldFromEnu() const {
   return filter_.initialized() ? filter_.AlignmentCorrection() * filter_T_world_enu0_
                                : alignment_.T_world_enu();
 }
 
-StampedPose Odometry::LatestPose() const {
+StampedPose Odometry::Impl::LatestPose() const {
   StampedPose p;
   if (!UsesImu()) {
     if (!scan_poses_.empty()) return scan_poses_.back();
@@ -83,7 +107,7 @@ StampedPose Odometry::LatestPose() const {
 // ---------------------------------------------------------------------------------------------
 // LiDAR callback (Algorithm 1, lines 1-17).
 
-void Odometry::AddScan(const PointCloud& c) {
+void Odometry::Impl::AddScan(const PointCloud& c) {
   const double t_end = ScanEnd(c);
   if (!UsesImu()) {
     ProcessScan(c, t_end);
@@ -111,7 +135,7 @@ void Odometry::AddScan(const PointCloud& c) {
   }
 }
 
-void Odometry::Flush() {
+void Odometry::Impl::Flush() {
   if (!pending_scan_) return;
   PointCloud p = std::move(*pending_scan_);
   pending_scan_.reset();
@@ -119,7 +143,7 @@ void Odometry::Flush() {
 }
 
 // Algorithm 1, lines 1-17: one sweep through the stages of the paper.
-void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
+void Odometry::Impl::ProcessScan(const PointCloud& cloud, double t_end) {
   const auto t0 = Clock::now();
   ScanRecord rec = BeginRecord(cloud, t_end);
   const double t_prev =
@@ -136,8 +160,8 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   // Sec. 2.3: the sweep's continuous-time trajectory (Eq. 6) and the GNSS prior (Eq. 7).
   const SweepPrior prior = PredictSweep(t_prev, t_end, &rec);
   // Algorithm 1 lines 7-10 / Eq. (7): per-point poses, one per deskew time bin.
-  DeskewPoints(trajectory_, cloud, idx_map_, extrinsics_.T_body_lidar, t_end,
-               config_.map.deskew_bin_s, &bin_poses_, &deskewed_world_);
+  DeskewPoints(trajectory_, cloud, scratch_.idx_map, extrinsics_.T_body_lidar, t_end,
+               config_.map.deskew_bin_s, &scratch_.bin_poses, &deskewed_world_);
   const auto t2 = Clock::now();
   rec.times.deskew_ms = Ms(t1, t2);
   // Registration-resolution subsample (1.5 v) and the ground normals (fusion/ground.h).
@@ -159,7 +183,7 @@ void Odometry::ProcessScan(const PointCloud& cloud, double t_end) {
   PublishScan(t_end, reg.registered, t0, t4, &rec);
 }
 
-void Odometry::PublishScan(
+void Odometry::Impl::PublishScan(
     double t_end, bool registered, Clock::time_point t0, Clock::time_point t4, ScanRecord* rec) {
   const Eigen::Isometry3d C = OutputCorrection();
   state_.t_s = t_end;
@@ -185,7 +209,7 @@ void Odometry::PublishScan(
   records_.push_back(*rec);
 }
 
-std::vector<Eigen::Vector3d> Odometry::DeskewedScan() const {
+std::vector<Eigen::Vector3d> Odometry::Impl::DeskewedScan() const {
   std::vector<Eigen::Vector3d> out;
   out.reserve(deskewed_world_.size());
   for (const Eigen::Vector3f& p : deskewed_world_) out.push_back(p.cast<double>());

@@ -6,22 +6,22 @@
 #include <cmath>
 
 #include "common/units.h"
-#include "fusion/odometry.h"
+#include "fusion/odometry_impl.h"
 
 namespace fusion {
 
-double Odometry::GnssWeight(double sigma_m) const {
+double Odometry::Impl::GnssWeight(double sigma_m) const {
   const double r2 = config_.gnss.registration_sigma_m * config_.gnss.registration_sigma_m;
   return r2 / (r2 + sigma_m * sigma_m);
 }
 
-Eigen::Vector3d Odometry::GnssBodyInWorld(const AcceptedFix& f,
-                                          const Eigen::Quaterniond& q_world_body) const {
+Eigen::Vector3d Odometry::Impl::GnssBodyInWorld(const AcceptedFix& f,
+                                                const Eigen::Quaterniond& q_world_body) const {
   // Lever arm: p_body = T_W_G p_antenna^G - R_W_R t_body_antenna.
   return WorldFromEnu() * f.p_enu_antenna - q_world_body * extrinsics_.T_body_antenna.translation();
 }
 
-bool Odometry::LosesGnssTrack() {
+bool Odometry::Impl::LosesGnssTrack() {
   // Mode gnss has nothing but the IMU through an outage: once the prediction has left d_G, every
   // fix fails Eq. (5) for ever. After kLostFixes consecutive such fixes the estimate is lost and
   // restarts from the fixes (ProcessGnssOnly).
@@ -29,14 +29,14 @@ bool Odometry::LosesGnssTrack() {
   return !UsesLidar() && ++health_streak_ >= kLostFixes;
 }
 
-GnssFixDecision Odometry::RejectFix(GnssReject reason) {
+GnssFixDecision Odometry::Impl::RejectFix(GnssReject reason) {
   ++scan_gnss_rejected_;
   scan_gnss_reject_ = reason;
   state_.gnss_healthy = false;
   return {GnssOutcome::kRejected, reason};
 }
 
-GnssFixDecision Odometry::AddGnss(const GnssFix& f) {
+GnssFixDecision Odometry::Impl::AddGnss(const GnssFix& f) {
   if (!UsesGnss()) return {GnssOutcome::kIgnored, GnssReject::kNone};  // lio/lo never read GNSS
   ++gnss_counts_.received;
   if (!(f.t_s > last_gnss_t_s_)) {
@@ -77,7 +77,7 @@ GnssFixDecision Odometry::AddGnss(const GnssFix& f) {
   return {GnssOutcome::kAccepted, GnssReject::kNone};
 }
 
-GnssReject Odometry::CheckFixAgainstPrediction(const AcceptedFix& a, double t_s) {
+GnssReject Odometry::Impl::CheckFixAgainstPrediction(const AcceptedFix& a, double t_s) {
   // Predicted body pose at the fix time: the IMU-rate state (extrapolated by its velocity).
   Eigen::Vector3d p_pred = live_.p_world_body + live_.v_world_body * (t_s - live_.t_s);
   const Eigen::Vector3d p_pred_antenna =
@@ -119,7 +119,7 @@ GnssReject Odometry::CheckFixAgainstPrediction(const AcceptedFix& a, double t_s)
   return GnssReject::kNone;
 }
 
-void Odometry::ApplyGnssPrior(double t_end, bool hold_velocity, SweepPrior* prior) {
+void Odometry::Impl::ApplyGnssPrior(double t_end, bool hold_velocity, SweepPrior* prior) {
   const AcceptedFix* fix = prior->fix;
   const NavState at_fix = trajectory_.At(fix->t_s);
   const Eigen::Vector3d g = GnssBodyInWorld(*fix, at_fix.q_world_body);
@@ -149,13 +149,13 @@ void Odometry::ApplyGnssPrior(double t_end, bool hold_velocity, SweepPrior* prio
   prior->gnss_end = g + (prior->end.p_world_body - trajectory_.At(fix->t_s).p_world_body);
 }
 
-void Odometry::UpdateWorldFromEnu(const SweepPrior& prior,
-                                  const SweepRegistration& reg,
-                                  const Eigen::Isometry3d& T_meas,
-                                  double t_prev,
-                                  double t_end,
-                                  bool keyframe,
-                                  ScanRecord* rec) {
+void Odometry::Impl::UpdateWorldFromEnu(const SweepPrior& prior,
+                                        const SweepRegistration& reg,
+                                        const Eigen::Isometry3d& T_meas,
+                                        double t_prev,
+                                        double t_end,
+                                        bool keyframe,
+                                        ScanRecord* rec) {
   // -- T_W_G: translation and yaw from the tracks (beyond the paper), using this sweep's
   // registered trajectory at the fix times; with gnss_fusion: filter, the filter (drift at a
   // keyframe, then the sweep's fixes) once the tracks gave a first T_W_G.
@@ -183,8 +183,8 @@ void Odometry::UpdateWorldFromEnu(const SweepPrior& prior,
   while (!fixes_.empty() && fixes_.front().t_s < t_end - 1.0) fixes_.pop_front();
 }
 
-void Odometry::StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov,
-                                           ScanRecord* rec) {
+void Odometry::Impl::StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov,
+                                                 ScanRecord* rec) {
   reg_cov_ = cov;
   const double floor2 =
       config_.gnss.registration_drift_floor_m * config_.gnss.registration_drift_floor_m;
@@ -196,7 +196,7 @@ void Odometry::StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& co
   rec->reg_sigma_yaw_deg = std::sqrt(std::max(0.0, reg_cov_(5, 5))) * 180.0 / glio::units::kPi;
 }
 
-const Odometry::AcceptedFix* Odometry::LatestFix(double t_prev, double t_end) const {
+const Odometry::Impl::AcceptedFix* Odometry::Impl::LatestFix(double t_prev, double t_end) const {
   const AcceptedFix* fix = nullptr;
   for (const AcceptedFix& f : fixes_) {
     if (f.t_s > t_prev - 0.05 && f.t_s <= t_end + 1e-9 && (fix == nullptr || f.t_s > fix->t_s))

@@ -2,14 +2,14 @@
 // the high-rate propagation and the sweep's continuous-time trajectory (Eq. 6), after DLIO.
 #include <cmath>
 
-#include "fusion/odometry.h"
+#include "fusion/odometry_impl.h"
 
 namespace fusion {
 
 // ---------------------------------------------------------------------------------------------
 // IMU callback (Algorithm 1, lines 18-22).
 
-void Odometry::AddImu(const ImuSample& s) {
+void Odometry::Impl::AddImu(const ImuSample& s) {
   if (!UsesImu()) return;
   if (!(s.t_s > last_imu_t_s_) || !s.accel_mps2.allFinite() || !s.gyro_radps.allFinite()) {
     ++faults_.out_of_order_imu;
@@ -37,7 +37,7 @@ void Odometry::AddImu(const ImuSample& s) {
   }
 }
 
-void Odometry::FinishCalibration(double t_s) {
+void Odometry::Impl::FinishCalibration(double t_s) {
   calibration_ = CalibrateStatic(calibration_samples_, extrinsics_.T_body_imu.linear(),
                                  config_.imu.gravity_mps2);
   calibration_samples_.clear();
@@ -55,7 +55,7 @@ void Odometry::FinishCalibration(double t_s) {
   live_has_prev_ = false;
 }
 
-void Odometry::PropagateLive(const ImuSample& s) {
+void Odometry::Impl::PropagateLive(const ImuSample& s) {
   // Algorithm 1 line 20: X_i = propagate(X_k, a_i, w_i), Eq. (6).
   const Eigen::Vector3d w =
       extrinsics_.T_body_imu.linear() * s.gyro_radps - observer_.gyro_bias_radps;
@@ -76,7 +76,7 @@ void Odometry::PropagateLive(const ImuSample& s) {
   live_prev_ = b;
 }
 
-void Odometry::RepropagateLive() {
+void Odometry::Impl::RepropagateLive() {
   live_ = observer_.nav;
   live_has_prev_ = false;
   // Keep the last sample at or before the state time (start of the next sweep's integration).
@@ -108,7 +108,7 @@ void Odometry::RepropagateLive() {
 // basin and the estimate follows the wrong trees. So a sweep whose IMU-integrated horizontal
 // velocity change exceeds imu_max_horizontal_accel_mps2 * dt is predicted with the velocity held
 // (gyro kept, accelerometer ignored), the bias left alone, and counted as imu_inconsistent.
-bool Odometry::ImplausibleVelocityChange(const NavState& start, const NavState& end) const {
+bool Odometry::Impl::ImplausibleVelocityChange(const NavState& start, const NavState& end) const {
   const double dt = end.t_s - start.t_s;
   if (!(dt > 0.0)) return false;
   const Eigen::Vector3d up = -gravity_world_mps2_.normalized();
@@ -117,10 +117,10 @@ bool Odometry::ImplausibleVelocityChange(const NavState& start, const NavState& 
   return dv.norm() > config_.imu.max_horizontal_accel_mps2 * dt;
 }
 
-void Odometry::BuildImuTrajectory(const NavState& start,
-                                  double t_end_s,
-                                  ImuTrajectory* traj,
-                                  bool hold_velocity) const {
+void Odometry::Impl::BuildImuTrajectory(const NavState& start,
+                                        double t_end_s,
+                                        ImuTrajectory* traj,
+                                        bool hold_velocity) const {
   // Algorithm 1 lines 3-6: integrate every IMU interval from the state time to the scan end.
   traj->Clear();
   const Eigen::Matrix3d R = extrinsics_.T_body_imu.linear();
@@ -167,7 +167,7 @@ void Odometry::BuildImuTrajectory(const NavState& start,
   }
 }
 
-void Odometry::BuildConstantVelocityTrajectory(double t_end_s, ImuTrajectory* traj) const {
+void Odometry::Impl::BuildConstantVelocityTrajectory(double t_end_s, ImuTrajectory* traj) const {
   // Mode lo (KISS-ICP): the last scan-to-scan motion, as a constant body twist.
   traj->Clear();
   ImuSegment seg;

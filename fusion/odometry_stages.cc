@@ -1,4 +1,4 @@
-// The LiDAR stages of Odometry::ProcessScan (Algorithm 1 lines 1-17 of Sun et al., Remote
+// The LiDAR stages of Odometry::Impl::ProcessScan (Algorithm 1 lines 1-17 of Sun et al., Remote
 // Sensing 2024): the sweep's record and order, the point filter (sec. 2.1 (1)), the sweep's
 // prediction (sec. 2.3), subsampling and ground, registration (sec. 2.4), the measured pose with
 // the rho check (sec. 2.5), the observer (Eq. 13) and the maps. The GNSS stages are in
@@ -7,11 +7,11 @@
 #include <cmath>
 
 #include "common/units.h"
-#include "fusion/odometry.h"
+#include "fusion/odometry_impl.h"
 
 namespace fusion {
 
-ScanRecord Odometry::BeginRecord(const PointCloud& cloud, double t_end) {
+ScanRecord Odometry::Impl::BeginRecord(const PointCloud& cloud, double t_end) {
   ScanRecord rec;
   rec.t_start_s = cloud.t_start_s;
   rec.points_in = cloud.size();
@@ -32,10 +32,10 @@ ScanRecord Odometry::BeginRecord(const PointCloud& cloud, double t_end) {
   return rec;
 }
 
-bool Odometry::CheckSweepOrder(const PointCloud& cloud,
-                               double t_end,
-                               double t_prev,
-                               ScanRecord* rec) {
+bool Odometry::Impl::CheckSweepOrder(const PointCloud& cloud,
+                                     double t_end,
+                                     double t_prev,
+                                     ScanRecord* rec) {
   // A scan ending exactly at the state time (the IMU sample that finished the static
   // calibration, or the last sample a scan waited for) has nothing to integrate but is in order:
   // only a scan ending before the state, or not after the previous scan, is out of order.
@@ -62,12 +62,12 @@ bool Odometry::CheckSweepOrder(const PointCloud& cloud,
   return true;
 }
 
-void Odometry::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
+void Odometry::Impl::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
   // Sec. 2.1 (1): finite points, range limits, 1 m^3 self box; map-resolution subsampling.
   const float min_sq = static_cast<float>(config_.map.min_range_m * config_.map.min_range_m);
   const float max_sq = static_cast<float>(config_.map.max_range_m * config_.map.max_range_m);
   const float half_box = static_cast<float>(0.5 * config_.map.self_box_m);
-  idx_filtered_.clear();
+  scratch_.idx_filtered.clear();
   long nan_points = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_lidar[i];
@@ -79,23 +79,25 @@ void Odometry::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
     }
     if (std::abs(p.x()) < half_box && std::abs(p.y()) < half_box && std::abs(p.z()) < half_box)
       continue;
-    idx_filtered_.push_back(static_cast<std::uint32_t>(i));
+    scratch_.idx_filtered.push_back(static_cast<std::uint32_t>(i));
   }
   if (nan_points > 0) {
     rec->faults |= kFaultNanPoints;
     ++faults_.scans_with_nan;
     faults_.nan_points += nan_points;
   }
-  rec->points_after_filter = idx_filtered_.size();
+  rec->points_after_filter = scratch_.idx_filtered.size();
   // KISS-ICP: the map takes the scan at 0.5 v, registration uses 1.5 v. Both are done before
   // deskewing (in L): the sweep's distortion (< 0.1 m) barely changes which point a voxel keeps,
   // and only the kept points are then deskewed.
-  VoxelSubsample(cloud.points_lidar, idx_filtered_, 0.5 * config_.map.voxel_size_m, &voxel_set_,
-                 &idx_map_, &cloud.ring);
-  rec->points_map = idx_map_.size();
+  VoxelSubsample(cloud.points_lidar, scratch_.idx_filtered, 0.5 * config_.map.voxel_size_m,
+                 &scratch_.voxel_set, &scratch_.idx_map, &cloud.ring);
+  rec->points_map = scratch_.idx_map.size();
 }
 
-Odometry::SweepPrior Odometry::PredictSweep(double t_prev, double t_end, ScanRecord* rec) {
+Odometry::Impl::SweepPrior Odometry::Impl::PredictSweep(double t_prev,
+                                                        double t_end,
+                                                        ScanRecord* rec) {
   // Sec. 2.3: the sweep's continuous-time trajectory (Eq. 6) and the GNSS prior (Eq. 7).
   bool hold_velocity = false;
   if (UsesImu()) {
@@ -118,17 +120,19 @@ Odometry::SweepPrior Odometry::PredictSweep(double t_prev, double t_end, ScanRec
   return prior;
 }
 
-void Odometry::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, ScanRecord* rec) {
+void Odometry::Impl::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, ScanRecord* rec) {
   // -- Registration-resolution subsample (1.5 v) of the deskewed scan.
-  const std::size_t n_map = idx_map_.size();
-  idx_reg_.resize(0);
-  std::vector<std::uint32_t>& all = idx_filtered_;  // reused as 0..n_map-1
+  const std::size_t n_map = scratch_.idx_map.size();
+  scratch_.idx_reg.resize(0);
+  std::vector<std::uint32_t>& all = scratch_.idx_filtered;  // reused as 0..n_map-1
   all.resize(n_map);
   for (std::size_t k = 0; k < n_map; ++k) all[k] = static_cast<std::uint32_t>(k);
-  VoxelSubsample(deskewed_world_, all, 1.5 * config_.map.voxel_size_m, &voxel_set_reg_, &idx_reg_);
-  source_world_.resize(idx_reg_.size());
-  for (std::size_t k = 0; k < idx_reg_.size(); ++k) source_world_[k] = deskewed_world_[idx_reg_[k]];
-  rec->points_registration = source_world_.size();
+  VoxelSubsample(deskewed_world_, all, 1.5 * config_.map.voxel_size_m, &scratch_.voxel_set_reg,
+                 &scratch_.idx_reg);
+  scratch_.source_world.resize(scratch_.idx_reg.size());
+  for (std::size_t k = 0; k < scratch_.idx_reg.size(); ++k)
+    scratch_.source_world[k] = deskewed_world_[scratch_.idx_reg[k]];
+  rec->points_registration = scratch_.source_world.size();
   // Ground points of the registration set and their normals (fusion/ground.h).
   if (config_.icp.ground_plane_residual) {
     const Eigen::Vector3f lidar_world =
@@ -136,18 +140,18 @@ void Odometry::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, ScanRe
     const Eigen::Vector3f body_up = T_prior.linear().col(2).cast<float>();
     ground_.Estimate(deskewed_world_, lidar_world, body_up,
                      static_cast<float>(config_.map.max_range_m));
-    source_normals_.resize(source_world_.size());
-    for (std::size_t k = 0; k < source_world_.size(); ++k)
-      source_normals_[k] = ground_.NormalAt(source_world_[k]);
+    scratch_.source_normals.resize(scratch_.source_world.size());
+    for (std::size_t k = 0; k < scratch_.source_world.size(); ++k)
+      scratch_.source_normals[k] = ground_.NormalAt(scratch_.source_world[k]);
   }
 }
 
-Odometry::SweepRegistration Odometry::RegisterScan(const Eigen::Isometry3d& T_prior,
-                                                   ScanRecord* rec) {
+Odometry::Impl::SweepRegistration Odometry::Impl::RegisterScan(const Eigen::Isometry3d& T_prior,
+                                                               ScanRecord* rec) {
   // -- Sec. 2.4: scan-to-map ICP with the adaptive threshold (Eqs. 9-12).
   SweepRegistration reg;
   reg.T_world_body = T_prior;
-  reg.empty = idx_map_.size() < static_cast<std::size_t>(config_.icp.min_correspondences);
+  reg.empty = scratch_.idx_map.size() < static_cast<std::size_t>(config_.icp.min_correspondences);
   if (reg.empty) {
     rec->faults |= kFaultEmptyScan;
     ++faults_.empty_scans;
@@ -155,9 +159,9 @@ Odometry::SweepRegistration Odometry::RegisterScan(const Eigen::Isometry3d& T_pr
   rec->tau_m = threshold_.Tau();
   rec->delta_p_m = threshold_.DeltaP();
   if (reg.empty || !map_has_data_) return reg;
-  const IcpResult icp =
-      AlignPointsToMap(source_world_, map_, rec->tau_m, config_.icp, Eigen::Isometry3d::Identity(),
-                       config_.icp.ground_plane_residual ? &source_normals_ : nullptr);
+  const IcpResult icp = AlignPointsToMap(
+      scratch_.source_world, map_, rec->tau_m, config_.icp, Eigen::Isometry3d::Identity(),
+      config_.icp.ground_plane_residual ? &scratch_.source_normals : nullptr);
   rec->correspondences = icp.correspondences;
   rec->ground_correspondences = icp.ground_correspondences;
   rec->icp_iterations = icp.iterations;
@@ -173,7 +177,7 @@ Odometry::SweepRegistration Odometry::RegisterScan(const Eigen::Isometry3d& T_pr
     // range precision class of the presets' LiDARs (RS-Ruby Plus +-3 cm, OS1 +-1.5-5 cm), so
     // a perfectly flat voxel does not claim unbounded information.
     StoreRegistrationCovariance(
-        RegistrationCovariance(source_world_, map_, icp.T_correction, rec->tau_m,
+        RegistrationCovariance(scratch_.source_world, map_, icp.T_correction, rec->tau_m,
                                (reg.T_world_body * extrinsics_.T_body_lidar).translation(), 1e-4,
                                config_.icp.parallel),
         rec);
@@ -183,9 +187,9 @@ Odometry::SweepRegistration Odometry::RegisterScan(const Eigen::Isometry3d& T_pr
   return reg;
 }
 
-Eigen::Isometry3d Odometry::MeasuredPose(const SweepPrior& prior,
-                                         const SweepRegistration& reg,
-                                         ScanRecord* rec) {
+Eigen::Isometry3d Odometry::Impl::MeasuredPose(const SweepPrior& prior,
+                                               const SweepRegistration& reg,
+                                               ScanRecord* rec) {
   // -- Sec. 2.5: registration check against GNSS (rho), and the GNSS-weighted observer input.
   Eigen::Isometry3d T_meas = reg.T_world_body;
   if (prior.gnss_end) {
@@ -217,11 +221,11 @@ Eigen::Isometry3d Odometry::MeasuredPose(const SweepPrior& prior,
   return T_meas;
 }
 
-void Odometry::UpdateObserver(const SweepPrior& prior,
-                              const Eigen::Isometry3d& T_meas,
-                              double t_end,
-                              double dt_plus,
-                              bool measured) {
+void Odometry::Impl::UpdateObserver(const SweepPrior& prior,
+                                    const Eigen::Isometry3d& T_meas,
+                                    double t_end,
+                                    double dt_plus,
+                                    bool measured) {
   // -- Eq. (13): hierarchical observer (lo: the registration is the state).
   const NavState& prior_end = prior.end;
   if (UsesImu()) {
@@ -242,10 +246,10 @@ void Odometry::UpdateObserver(const SweepPrior& prior,
   }
 }
 
-bool Odometry::UpdateMaps(const Eigen::Isometry3d& T_meas,
-                          const Eigen::Isometry3d& T_prior,
-                          double t_end,
-                          ScanRecord* rec) {
+bool Odometry::Impl::UpdateMaps(const Eigen::Isometry3d& T_meas,
+                                const Eigen::Isometry3d& T_prior,
+                                double t_end,
+                                ScanRecord* rec) {
   // -- Algorithm 1 lines 14-15: keyframes, and the submap S^W built from them. In glio/lio only
   // keyframe scans enter the local voxel map (with `map_every_scan` every scan does); mode lo is
   // KISS-ICP and always adds every scan. Against keyframes d_G apart, errors do not accumulate

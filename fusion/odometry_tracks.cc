@@ -4,12 +4,14 @@
 #include <algorithm>
 
 #include "common/units.h"
-#include "fusion/odometry.h"
+#include "fusion/odometry_impl.h"
 #include "fusion/odometry_internal.h"
 
 namespace fusion {
 
-void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_prev, double t_end) {
+void Odometry::Impl::AddAlignmentPairs(const Eigen::Isometry3d& correction,
+                                       double t_prev,
+                                       double t_end) {
   for (const AcceptedFix& f : fixes_) {
     if (!InSweep(f, t_prev, t_end)) continue;
     const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
@@ -22,9 +24,9 @@ void Odometry::AddAlignmentPairs(const Eigen::Isometry3d& correction, double t_p
   }
 }
 
-bool Odometry::DeadReckonAntenna(const AcceptedFix& f,
-                                 const Eigen::Isometry3d& T_wb,
-                                 Eigen::Vector3d* p_ant) {
+bool Odometry::Impl::DeadReckonAntenna(const AcceptedFix& f,
+                                       const Eigen::Isometry3d& T_wb,
+                                       Eigen::Vector3d* p_ant) {
   // The antenna track dead-reckoned along the body's heading (x forward) with the fixes' step
   // lengths, valid for a vehicle driving forwards. Mode gnss has no other track. For the
   // filter (with gnss_odometry_yaw_sigma_deg > 0) it gives T_W_G in the body's frame rather
@@ -52,7 +54,7 @@ bool Odometry::DeadReckonAntenna(const AcceptedFix& f,
   return true;
 }
 
-void Odometry::StartGnssFilter(double t_end) {
+void Odometry::Impl::StartGnssFilter(double t_end) {
   // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
   // over the track length (a lateral error sigma at each end of the baseline).
   GnssFilterConfig fc;
@@ -73,12 +75,12 @@ void Odometry::StartGnssFilter(double t_end) {
   filter_T_world_enu0_ = alignment_.T_world_enu();
 }
 
-void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
-                                double t_prev,
-                                double t_end,
-                                bool drifted,
-                                const Eigen::Vector3d& sensor_odom,
-                                ScanRecord* rec) {
+void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
+                                      double t_prev,
+                                      double t_end,
+                                      bool drifted,
+                                      const Eigen::Vector3d& sensor_odom,
+                                      ScanRecord* rec) {
   if (!filter_.initialized()) {
     AddAlignmentPairs(correction, t_prev, t_end);
     if (alignment_.has_yaw()) StartGnssFilter(t_end);
@@ -121,7 +123,7 @@ void Odometry::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   }
 }
 
-std::optional<Eigen::Vector3d> Odometry::GnssOnlyPosition(double t_prev, double t_end) const {
+std::optional<Eigen::Vector3d> Odometry::Impl::GnssOnlyPosition(double t_prev, double t_end) const {
   if (!alignment_.has_yaw()) return std::nullopt;
   const AcceptedFix* fix = LatestFix(t_prev, t_end);
   if (fix == nullptr) return std::nullopt;
@@ -131,7 +133,10 @@ std::optional<Eigen::Vector3d> Odometry::GnssOnlyPosition(double t_prev, double 
   return g + (trajectory_.At(t_end).p_world_body - at_fix.p_world_body);
 }
 
-void Odometry::ProcessGnssOnly(double t_prev, double t_end, Clock::time_point t0, ScanRecord* rec) {
+void Odometry::Impl::ProcessGnssOnly(double t_prev,
+                                     double t_end,
+                                     Clock::time_point t0,
+                                     ScanRecord* rec) {
   // Mode gnss: the IMU trajectory (Eq. 6) and, where a fix passed the checks, the observer of
   // Eq. (13) with the GNSS position and the propagated attitude (only the translation branch
   // moves: the IMU-propagated GNSS positions).
