@@ -12,7 +12,7 @@ namespace {
 
 double AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return std::acos(std::min(1.0f, std::abs(a.normalized().dot(b.normalized())))) * 180.0 /
-         testing::kPi;
+         glio::units::kPi;
 }
 
 // One static 16-beam scan of a 6-row orchard from the body pose T, in W = `T_w_scene` * scene.
@@ -20,7 +20,7 @@ struct WorldScan {
   std::vector<Eigen::Vector3f> points;
   Eigen::Vector3f lidar = Eigen::Vector3f::Zero();
   Eigen::Vector3f up = Eigen::Vector3f::UnitZ();  // body z in W
-  std::vector<float> scene_z;  // each point's height in the scene (ground at 0)
+  std::vector<float> scene_z;                     // each point's height in the scene (ground at 0)
 };
 
 WorldScan Scan(const testing::Scene& scene,
@@ -77,7 +77,8 @@ TEST(Ground, FlatGroundIsGroundWithUpNormalAndTreesAreNot) {
 TEST(Ground, SlopedGroundGivesItsNormalAndSteepGroundIsNotGround) {
   // The whole scene tilted by 8 deg about W's y axis: ground normal (sin 8, 0, cos 8) in W.
   const Eigen::Isometry3d T_pose = MakePose({0.0, 0.0, 0.7}, 0.0, 0.0, 0.0);
-  const Eigen::Isometry3d tilt = MakePose({0.0, 0.0, 0.0}, 0.0, -8.0 * testing::kPi / 180.0, 0.0);
+  const Eigen::Isometry3d tilt =
+      MakePose({0.0, 0.0, 0.0}, 0.0, -8.0 * glio::units::kPi / 180.0, 0.0);
   const WorldScan s = Scan(Orchard(), T_pose, tilt);
   GroundClassifier ground;
   ground.Estimate(s.points, s.lidar, s.up, 60.0f);
@@ -95,7 +96,8 @@ TEST(Ground, SlopedGroundGivesItsNormalAndSteepGroundIsNotGround) {
   EXPECT_GT(near_found, 0.9 * near_total);
   EXPECT_GT(within_1deg, 0.95 * near_found);
   // 40 deg is beyond max_tilt_deg (30): no point is ground.
-  const Eigen::Isometry3d steep = MakePose({0.0, 0.0, 0.0}, 0.0, -40.0 * testing::kPi / 180.0, 0.0);
+  const Eigen::Isometry3d steep =
+      MakePose({0.0, 0.0, 0.0}, 0.0, -40.0 * glio::units::kPi / 180.0, 0.0);
   const WorldScan t = Scan(Orchard(), T_pose, steep);
   ground.Estimate(t.points, t.lidar, t.up, 60.0f);
   int steep_found = 0;
@@ -130,12 +132,11 @@ TEST(Ground, RegistrationOnGroundRingsIsNotPulledBack) {
   const IcpResult with_ground =
       AlignPointsToMap(source, map, 0.5, cfg, Eigen::Isometry3d::Identity(), &normals);
   ASSERT_TRUE(with_ground.ok);
-  SCOPED_TRACE(::testing::Message()
-               << "point-to-point moved the source by "
-               << plain.T_correction.translation().transpose());
+  SCOPED_TRACE(::testing::Message() << "point-to-point moved the source by "
+                                    << plain.T_correction.translation().transpose());
   EXPECT_GT(with_ground.ground_correspondences, with_ground.correspondences / 3);
   EXPECT_LT(with_ground.T_correction.translation().norm(), 0.02);
-  EXPECT_LT(Eigen::AngleAxisd(with_ground.T_correction.linear()).angle() * 180.0 / testing::kPi,
+  EXPECT_LT(Eigen::AngleAxisd(with_ground.T_correction.linear()).angle() * 180.0 / glio::units::kPi,
             0.1);
 }
 

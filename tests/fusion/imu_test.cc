@@ -16,8 +16,8 @@ testing::Trajectory Helix(double R, double w, double c) {
   return [=](double t) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() = Eigen::Vector3d(R * std::cos(w * t), R * std::sin(w * t), c * t);
-    T.linear() =
-        Eigen::AngleAxisd(w * t + testing::kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.linear() = Eigen::AngleAxisd(w * t + glio::units::kPi / 2, Eigen::Vector3d::UnitZ())
+                     .toRotationMatrix();
     return T;
   };
 }

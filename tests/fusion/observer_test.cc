@@ -13,7 +13,7 @@ testing::Trajectory Circle() {
   return [](double t) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() = Eigen::Vector3d(4.0 * std::cos(0.25 * t), 4.0 * std::sin(0.25 * t), 0.5);
-    T.linear() = (Eigen::AngleAxisd(0.25 * t + testing::kPi / 2, Eigen::Vector3d::UnitZ()) *
+    T.linear() = (Eigen::AngleAxisd(0.25 * t + glio::units::kPi / 2, Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(0.05 * std::sin(t), Eigen::Vector3d::UnitX()))
                      .toRotationMatrix();
     return T;
@@ -64,16 +64,16 @@ TEST(Observer, ConvergesFromLargeInitialError) {
   const testing::Trajectory traj = Circle();
   ObserverState x = TrueStart();
   x.nav.p_world_body += Eigen::Vector3d(1.2, -1.6, 0.0);  // 2 m
-  x.nav.q_world_body =
-      x.nav.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(
-                               30.0 * testing::kPi / 180, Eigen::Vector3d(1, 2, 3).normalized()));
+  x.nav.q_world_body = x.nav.q_world_body *
+                       Eigen::Quaterniond(Eigen::AngleAxisd(30.0 * glio::units::kPi / 180,
+                                                            Eigen::Vector3d(1, 2, 3).normalized()));
   const auto h = RunObserver(x, 60.0, [&](double t) { return traj(t); });
   const ObserverState& end = h.back();
   const Eigen::Isometry3d truth = traj(60.0);
   EXPECT_LT((end.nav.p_world_body - truth.translation()).norm(), 0.01);
   EXPECT_LT(Eigen::AngleAxisd(truth.linear().transpose() * end.nav.q_world_body.toRotationMatrix())
                 .angle(),
-            0.1 * testing::kPi / 180);
+            0.1 * glio::units::kPi / 180);
   EXPECT_LT(end.gyro_bias_radps.norm(), 1e-3);
   // The error decreases overall: after 5 s it is already below 10 % of the initial 2 m.
   EXPECT_LT((h[50].nav.p_world_body - traj(5.0).translation()).norm(), 0.2);

@@ -69,7 +69,7 @@ TEST(VoxelMap, MemoryStaysBoundedOverALongDrive) {
     scan.clear();
     for (int i = 0; i < 4000; ++i) {
       const float r = static_cast<float>(rng.Uniform(1.0, 60.0));
-      const float a = static_cast<float>(rng.Uniform(0.0, 2.0 * testing::kPi));
+      const float a = static_cast<float>(rng.Uniform(0.0, 2.0 * glio::units::kPi));
       scan.emplace_back(x + r * std::cos(a), r * std::sin(a), 0.0f);
     }
     for (int post = -30; post <= 30; post += 3) {
@@ -99,7 +99,7 @@ TEST(Registration, IcpRecoversKnownTransform) {
   for (const testing::Cylinder& c : scene.cylinders) {
     for (double z = c.z0; z <= c.z1; z += 0.02) {
       for (int k = 0; k < 36; ++k) {
-        const double a = 2 * testing::kPi * k / 36;
+        const double a = 2 * glio::units::kPi * k / 36;
         target.emplace_back(c.x + c.radius * std::cos(a), c.y + c.radius * std::sin(a), z);
       }
     }
@@ -138,7 +138,7 @@ TEST(Registration, IcpRecoversKnownTransform) {
   SCOPED_TRACE(::testing::Message() << "err t " << err.translation().transpose() << " r "
                                     << Eigen::AngleAxisd(err.linear()).axis().transpose());
   EXPECT_LT(err.translation().norm(), 0.01);
-  EXPECT_LT(Eigen::AngleAxisd(err.linear()).angle() * 180.0 / testing::kPi, 0.05);
+  EXPECT_LT(Eigen::AngleAxisd(err.linear()).angle() * 180.0 / glio::units::kPi, 0.05);
   EXPECT_GT(r.correspondences, 200);
 }
 
