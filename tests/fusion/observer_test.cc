@@ -64,9 +64,9 @@ TEST(Observer, ConvergesFromLargeInitialError) {
   const testing::Trajectory traj = Circle();
   ObserverState x = TrueStart();
   x.nav.p_world_body += Eigen::Vector3d(1.2, -1.6, 0.0);  // 2 m
-  x.nav.q_world_body =
-      x.nav.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(
-                               30.0 * glio::units::kPi / 180, Eigen::Vector3d(1, 2, 3).normalized()));
+  x.nav.q_world_body = x.nav.q_world_body *
+                       Eigen::Quaterniond(Eigen::AngleAxisd(30.0 * glio::units::kPi / 180,
+                                                            Eigen::Vector3d(1, 2, 3).normalized()));
   const auto h = RunObserver(x, 60.0, [&](double t) { return traj(t); });
   const ObserverState& end = h.back();
   const Eigen::Isometry3d truth = traj(60.0);
