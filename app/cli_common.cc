@@ -56,18 +56,19 @@ void PrepareOutputFolder(const std::string& dir, const std::string& option) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw ExitError(2, option + " " + dir + ": exists and is not a folder");
+    throw glio::InputError(option + " " + dir + ": exists and is not a folder", 2);
   }
   fs::create_directories(dir, ec);
   if (ec)
-    throw ExitError(2, option + " " + dir + ": cannot create the folder (" + ec.message() + ")");
+    throw glio::InputError(option + " " + dir + ": cannot create the folder (" + ec.message() + ")",
+                           2);
 }
 
 std::string SelfExecutable(const std::string& command) {
   char buf[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n <= 0) {
-    throw ExitError(1, command + ": cannot find the glio executable (/proc/self/exe)");
+    throw glio::InputError(command + ": cannot find the glio executable (/proc/self/exe)", 1);
   }
   buf[n] = '\0';
   return buf;

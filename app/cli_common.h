@@ -8,21 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "harness/scenario.h"
 
 namespace app {
-
-// Thrown by a subcommand to end glio with `exit_code`; main prints "error: <message>" unless the
-// message is empty. Exit codes (DESIGN.md): 0 ok, 1 ran but failed its checks, 2 bad input.
-class ExitError : public std::runtime_error {
- public:
-  ExitError(int exit_code, const std::string& message)
-      : std::runtime_error(message), exit_code_(exit_code) {}
-  int exit_code() const { return exit_code_; }
-
- private:
-  int exit_code_;
-};
 
 // What a user wrote for the scenario on the command line.
 struct ScenarioArgs {
@@ -52,7 +41,7 @@ harness::Scenario LoadScenarioArgs(const ScenarioArgs& args);
 void PrepareOutputFolder(const std::string& dir, const std::string& option);
 
 // Path of the running glio executable (/proc/self/exe), for the children of sweeps; throws
-// ExitError(1) naming `command` if it cannot be read.
+// glio::InputError (exit 1) naming `command` if it cannot be read.
 std::string SelfExecutable(const std::string& command);
 
 // One registration function per subcommand (one file each: cmd_<name>.cc).

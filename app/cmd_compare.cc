@@ -26,15 +26,16 @@ void Compare(const CompareArgs& args) {
   for (const std::string& dir : args.run_dirs) {
     const fs::path report = fs::path(dir) / "report.json";
     if (!fs::exists(report)) {
-      throw ExitError(2, fmt::format("glio compare: {} is missing: not a finished run folder",
-                                     report.string()));
+      throw glio::InputError(
+          fmt::format("glio compare: {} is missing: not a finished run folder", report.string()),
+          2);
     }
     reports::ComparedRun r;
     r.label = dir;
     try {
       r.report = reports::ReadRunReport(report.string());
     } catch (const glio::InputError& e) {
-      throw ExitError(2, fmt::format("glio compare: {}", e.what()));
+      throw glio::InputError(fmt::format("glio compare: {}", e.what()), 2);
     }
     runs.push_back(std::move(r));
     links.push_back(
@@ -44,7 +45,7 @@ void Compare(const CompareArgs& args) {
   try {
     reports::WriteCompare(runs, links, args.out_dir);
   } catch (const std::runtime_error& e) {
-    throw ExitError(1, fmt::format("glio compare: {}", e.what()));
+    throw glio::InputError(fmt::format("glio compare: {}", e.what()), 1);
   }
   std::printf("compared %zu runs: %s/index.html, compare.csv, compare.png\n", runs.size(),
               args.out_dir.c_str());

@@ -59,25 +59,29 @@ std::string EvoCommands(const EvalArgs& args, const harness::MetricsOptions& opt
 harness::MetricsOptions ParseOptions(const EvalArgs& args) {
   harness::MetricsOptions options;
   if (!harness::ParseAlignMode(args.align, &options.align)) {
-    throw ExitError(
-        2,
-        fmt::format("glio eval: --align must be none, posyaw, se3 or sim3 (got '{}')", args.align));
+    throw glio::InputError(
+        fmt::format("glio eval: --align must be none, posyaw, se3 or sim3 (got '{}')", args.align),
+        2);
   }
   if (!harness::ParseRpeUnit(args.rpe_unit, &options.rpe_unit)) {
-    throw ExitError(2,
-                    fmt::format("glio eval: --rpe-unit must be f or m (got '{}')", args.rpe_unit));
+    throw glio::InputError(
+        fmt::format("glio eval: --rpe-unit must be f or m (got '{}')", args.rpe_unit), 2);
   }
   if (!(args.rpe_delta > 0.0)) {
-    throw ExitError(2, fmt::format("glio eval: --rpe-delta must be > 0 (got {})", args.rpe_delta));
+    throw glio::InputError(
+        fmt::format("glio eval: --rpe-delta must be > 0 (got {})", args.rpe_delta), 2);
   }
   if (options.rpe_unit == harness::RpeUnit::kFrames &&
       args.rpe_delta != std::floor(args.rpe_delta)) {
-    throw ExitError(2, fmt::format("glio eval: --rpe-delta must be a whole number of frames with "
-                                   "--rpe-unit f (got {})",
-                                   args.rpe_delta));
+    throw glio::InputError(
+        fmt::format("glio eval: --rpe-delta must be a whole number of frames with "
+                    "--rpe-unit f (got {})",
+                    args.rpe_delta),
+        2);
   }
   if (!(args.max_diff_s >= 0.0)) {
-    throw ExitError(2, fmt::format("glio eval: --max-diff must be >= 0 (got {})", args.max_diff_s));
+    throw glio::InputError(
+        fmt::format("glio eval: --max-diff must be >= 0 (got {})", args.max_diff_s), 2);
   }
   options.rpe_delta = args.rpe_delta;
   options.max_time_diff_s = args.max_diff_s;
@@ -92,15 +96,10 @@ struct Evaluation {
 
 Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options) {
   // Inputs: malformed files are bad input (exit 2, file:line).
-  reports::Trajectory gt, est;
-  try {
-    gt = reports::ReadTum(args.gt_path);
-    est = reports::ReadTum(args.est_path);
-  } catch (const glio::InputError& e) {
-    throw ExitError(2, e.what());
-  }
-  if (gt.empty()) throw ExitError(2, fmt::format("{}: no poses", args.gt_path));
-  if (est.empty()) throw ExitError(2, fmt::format("{}: no poses", args.est_path));
+  const reports::Trajectory gt = reports::ReadTum(args.gt_path);
+  const reports::Trajectory est = reports::ReadTum(args.est_path);
+  if (gt.empty()) throw glio::InputError(fmt::format("{}: no poses", args.gt_path), 2);
+  if (est.empty()) throw glio::InputError(fmt::format("{}: no poses", args.est_path), 2);
 
   Evaluation evaluation;
   evaluation.gt_poses = gt.size();
@@ -108,17 +107,18 @@ Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options
   harness::TrajectoryMetrics& m = evaluation.metrics;
   try {
     m = harness::EvaluateTrajectories(gt, est, options);
-  } catch (const harness::AlignmentError& e) {
-    throw ExitError(2,
-                    fmt::format("glio eval: {} and {}: {}", args.gt_path, args.est_path, e.what()));
+  } catch (const glio::InputError& e) {
+    throw glio::InputError(
+        fmt::format("glio eval: {} and {}: {}", args.gt_path, args.est_path, e.what()), 2);
   }
 
   // Finite inputs within bounds give finite figures; anything else is a bug, never exit 0.
   for (const double v : {m.ate.trans_m.rmse, m.ate.rot_deg.rmse, m.rpe.trans_m.rmse,
                          m.rpe.rot_deg.rmse, m.alignment.scale}) {
     if (!std::isfinite(v)) {
-      throw ExitError(1, fmt::format("glio eval: {} and {}: a metric is not finite ({})",
-                                     args.gt_path, args.est_path, v));
+      throw glio::InputError(fmt::format("glio eval: {} and {}: a metric is not finite ({})",
+                                         args.gt_path, args.est_path, v),
+                             1);
     }
   }
   return evaluation;
@@ -183,7 +183,7 @@ void WriteJson(const EvalArgs& args,
   try {
     reports::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
   } catch (const std::runtime_error& e) {
-    throw ExitError(1, e.what());
+    throw glio::InputError(e.what(), 1);
   }
 }
 

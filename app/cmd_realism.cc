@@ -57,8 +57,8 @@ void Ablate(const RealismArgs& args, const harness::Scenario& base, const std::s
   }
   std::printf("wrote %s/ablation.md, ablation.csv, ablation.png\n", out.c_str());
   if (outcome.failed > 0) {
-    throw ExitError(1,
-                    "glio realism: " + std::to_string(outcome.failed) + " ablation run(s) failed");
+    throw glio::InputError(
+        "glio realism: " + std::to_string(outcome.failed) + " ablation run(s) failed", 1);
   }
 }
 

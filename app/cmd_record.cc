@@ -30,11 +30,13 @@ void Record(const RecordArgs& args) {
   harness::WriteOptions options;
   harness::ParseDatasetFormat(args.format, &options.format);
   if (args.zstd && options.format != harness::DatasetFormat::kMcap) {
-    throw ExitError(2,
-                    fmt::format("--zstd: only --format mcap has Zstandard chunks (got --format {})",
-                                args.format));
+    throw glio::InputError(
+        fmt::format("--zstd: only --format mcap has Zstandard chunks (got --format {})",
+                    args.format),
+        2);
   }
-  if (args.lz4 && args.zstd) throw ExitError(2, "--lz4 and --zstd: choose one chunk compression");
+  if (args.lz4 && args.zstd)
+    throw glio::InputError("--lz4 and --zstd: choose one chunk compression", 2);
   const harness::Scenario scenario = LoadScenarioArgs(args.scenario);
   options.lz4 = args.lz4;
   options.zstd = args.zstd;

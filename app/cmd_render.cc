@@ -25,18 +25,18 @@ struct RenderArgs {
 void Render(const RenderArgs& args) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(args.run_dir)) {
-    throw ExitError(2,
-                    "glio render: '" + args.run_dir + "' is not a run folder (no such directory)");
+    throw glio::InputError(
+        "glio render: '" + args.run_dir + "' is not a run folder (no such directory)", 2);
   }
   if (!fs::exists(fs::path(args.run_dir) / "report.json")) {
-    throw ExitError(
-        2, "glio render: " + args.run_dir + "/report.json is missing: not a finished run folder");
+    throw glio::InputError(
+        "glio render: " + args.run_dir + "/report.json is missing: not a finished run folder", 2);
   }
   reports::RunFolder folder;
   try {
     folder = reports::ReadRunFolder(args.run_dir);
   } catch (const glio::InputError& e) {
-    throw ExitError(2, std::string("glio render: ") + e.what());
+    throw glio::InputError(std::string("glio render: ") + e.what(), 2);
   }
   // The orchard underlay comes from the run's own scenario (the world is regenerated from it).
   std::unique_ptr<worlds::World> world;
@@ -50,7 +50,8 @@ void Render(const RenderArgs& args) {
   }
   reports::RenderRunFolder(args.run_dir, world.get());
   if (args.scene) {
-    if (!scenario) throw ExitError(2, "glio render --scene: the run folder has no scenario.yaml");
+    if (!scenario)
+      throw glio::InputError("glio render --scene: the run folder has no scenario.yaml", 2);
     harness::WriteScenePng(*scenario, *world, folder.truth, folder.estimates,
                            (fs::path(args.run_dir) / "scene.png").string());
   }

@@ -93,15 +93,17 @@ void Replay(const ReplayArgs& args) {
   }
   // A replay that gave no estimate, or a non-finite one, did not work: never exit 0.
   if (result.estimate_world.empty()) {
-    throw ExitError(
-        1, fmt::format("glio replay: the core produced no estimate from {} ({} scans, "
-                       "{} IMU samples; see {}/replay.json)",
-                       args.dataset, result.read.num_scans, result.read.num_imu, args.out_dir));
+    throw glio::InputError(
+        fmt::format("glio replay: the core produced no estimate from {} ({} scans, "
+                    "{} IMU samples; see {}/replay.json)",
+                    args.dataset, result.read.num_scans, result.read.num_imu, args.out_dir),
+        1);
   }
   for (std::size_t i = 0; i < result.estimate_world.size(); ++i) {
     if (!result.estimate_world.position_m[i].allFinite()) {
-      throw ExitError(1, fmt::format("glio replay: the estimate is not finite at t = {:.3f} s",
-                                     result.estimate_world.t_s[i]));
+      throw glio::InputError(fmt::format("glio replay: the estimate is not finite at t = {:.3f} s",
+                                         result.estimate_world.t_s[i]),
+                             1);
     }
   }
 }

@@ -91,7 +91,7 @@ void Run(const RunArgs& args) {
       if (!args.quiet) progress.Update(t);
     };
     if (!harness::WriteSimOnly(scenario, out, on_progress, &summary, &error)) {
-      throw ExitError(1, "glio run --sim-only: " + error);
+      throw glio::InputError("glio run --sim-only: " + error, 1);
     }
     if (!args.quiet) {
       progress.Finish();
@@ -113,12 +113,15 @@ void Run(const RunArgs& args) {
   const harness::RunOutcome outcome = harness::RunScenario(scenario, options);
   const int external_failed = RunExternals(args, scenario, out);
   if (external_failed > 0) {
-    throw ExitError(1, "glio run: " + std::to_string(external_failed) +
-                           " external estimator(s) failed (see " + out + "/external/)");
+    throw glio::InputError("glio run: " + std::to_string(external_failed) +
+                               " external estimator(s) failed (see " + out + "/external/)",
+                           1);
   }
   if (!outcome.report.passed) {
-    throw ExitError(1, "glio run: " + std::to_string(outcome.failed_checks.size()) +
-                           " expectation(s) of the scenario missed (see " + out + "/report.json)");
+    throw glio::InputError("glio run: " + std::to_string(outcome.failed_checks.size()) +
+                               " expectation(s) of the scenario missed (see " + out +
+                               "/report.json)",
+                           1);
   }
 }
 

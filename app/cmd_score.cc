@@ -25,39 +25,43 @@ struct ScoreArgs {
 harness::ExtraEstimate ReadEstimate(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos) {
-    throw ExitError(2, fmt::format("glio score: '{}': expected NAME=EST.tum", spec));
+    throw glio::InputError(fmt::format("glio score: '{}': expected NAME=EST.tum", spec), 2);
   }
   harness::ExtraEstimate x;
   x.name = spec.substr(0, eq);
   if (!harness::IsValidModeName(x.name)) {
-    throw ExitError(2, fmt::format("glio score: '{}': the name must be 1-64 letters, digits, _ or "
-                                   "- (got '{}')",
-                                   spec, x.name));
+    throw glio::InputError(
+        fmt::format("glio score: '{}': the name must be 1-64 letters, digits, _ or "
+                    "- (got '{}')",
+                    spec, x.name),
+        2);
   }
   const std::string path = spec.substr(eq + 1);
   try {
     x.trajectory = reports::ReadTum(path);
   } catch (const std::runtime_error& e) {
-    throw ExitError(2, fmt::format("glio score: {}", e.what()));
+    throw glio::InputError(fmt::format("glio score: {}", e.what()), 2);
   }
-  if (x.trajectory.empty()) throw ExitError(2, fmt::format("glio score: {}: no poses", path));
+  if (x.trajectory.empty())
+    throw glio::InputError(fmt::format("glio score: {}: no poses", path), 2);
   return x;
 }
 
 void Score(const ScoreArgs& args) {
   namespace fs = std::filesystem;
   if (!fs::exists(fs::path(args.run_dir) / "report.json")) {
-    throw ExitError(2, fmt::format("glio score: {}/report.json is missing: not a finished run "
-                                   "folder",
-                                   args.run_dir));
+    throw glio::InputError(fmt::format("glio score: {}/report.json is missing: not a finished run "
+                                       "folder",
+                                       args.run_dir),
+                           2);
   }
   std::vector<harness::ExtraEstimate> estimates;
   for (const std::string& spec : args.estimates) {
     estimates.push_back(ReadEstimate(spec));
     for (std::size_t i = 0; i + 1 < estimates.size(); ++i) {
       if (estimates[i].name == estimates.back().name) {
-        throw ExitError(
-            2, fmt::format("glio score: the name '{}' is given twice", estimates.back().name));
+        throw glio::InputError(
+            fmt::format("glio score: the name '{}' is given twice", estimates.back().name), 2);
       }
     }
   }
@@ -65,15 +69,15 @@ void Score(const ScoreArgs& args) {
   try {
     failed = harness::AddEstimatesToRunFolder(args.run_dir, estimates);
   } catch (const glio::InputError& e) {
-    throw ExitError(2, fmt::format("glio score: {}", e.what()));
+    throw glio::InputError(fmt::format("glio score: {}", e.what()), 2);
   }
   for (const auto& [name, reason] : failed)
     std::printf("FAILED %s: %s\n", name.c_str(), reason.c_str());
   std::printf("scored %zu estimate(s) into %s (report.json, errors.csv, images, index.html)\n",
               estimates.size() - failed.size(), args.run_dir.c_str());
   if (!failed.empty()) {
-    throw ExitError(1,
-                    fmt::format("glio score: {} estimate(s) could not be scored", failed.size()));
+    throw glio::InputError(
+        fmt::format("glio score: {} estimate(s) could not be scored", failed.size()), 1);
   }
 }
 

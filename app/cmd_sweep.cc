@@ -71,12 +71,13 @@ void CheckOptionCombination(const SweepArgs& args) {
   if (args.backend != "slurm") {
     for (const CLI::Option* o : args.slurm_only) {
       if (o->count() > 0)
-        throw ExitError(2, "glio sweep: " + o->get_name() + " needs --backend slurm");
+        throw glio::InputError("glio sweep: " + o->get_name() + " needs --backend slurm", 2);
     }
   }
   if (args.scenario.path.empty())
-    throw ExitError(2, "glio sweep: SCENARIO is required (or --collect DIR)");
-  if (args.vary.empty()) throw ExitError(2, "glio sweep: --vary is required (or --collect DIR)");
+    throw glio::InputError("glio sweep: SCENARIO is required (or --collect DIR)", 2);
+  if (args.vary.empty())
+    throw glio::InputError("glio sweep: --vary is required (or --collect DIR)", 2);
 }
 
 harness::SweepOutcome RunOnBackend(const SweepArgs& args,
@@ -148,16 +149,17 @@ void Sweep(const SweepArgs& args) {
                 outcome.failed_reasons[i].c_str(), options.out_dir.c_str(), name.c_str());
   }
   if (outcome.failed > 0) {
-    throw ExitError(1, "glio sweep: " + std::to_string(outcome.failed) + " run(s) failed");
+    throw glio::InputError("glio sweep: " + std::to_string(outcome.failed) + " run(s) failed", 1);
   }
 }
 
 void Collect(const SweepArgs& args) {
   for (const CLI::Option* o : args.grid) {
-    if (o->count() > 0) throw ExitError(2, "glio sweep: --collect takes no " + o->get_name());
+    if (o->count() > 0)
+      throw glio::InputError("glio sweep: --collect takes no " + o->get_name(), 2);
   }
   if (!std::filesystem::is_directory(args.collect_dir)) {
-    throw ExitError(2, "glio sweep: --collect " + args.collect_dir + ": not a folder");
+    throw glio::InputError("glio sweep: --collect " + args.collect_dir + ": not a folder", 2);
   }
   const harness::CollectOutcome outcome = harness::CollectSweep(args.collect_dir);
   std::printf("collected %s: %d of %d runs complete; sweep.csv has %d rows\n",
@@ -169,8 +171,8 @@ void Collect(const SweepArgs& args) {
                 args.collect_dir.c_str(), name.c_str());
   }
   if (!outcome.missing.empty()) {
-    throw ExitError(
-        1, "glio sweep --collect: " + std::to_string(outcome.missing.size()) + " run(s) missing");
+    throw glio::InputError(
+        "glio sweep --collect: " + std::to_string(outcome.missing.size()) + " run(s) missing", 1);
   }
 }
 

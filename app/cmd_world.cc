@@ -33,8 +33,9 @@ void WriteWorld(const WorldArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
-    throw ExitError(2, "glio world: --out " + args.out_dir + ": cannot create the folder (" +
-                           (ec ? ec.message() : std::string("not a folder")) + ")");
+    throw glio::InputError("glio world: --out " + args.out_dir + ": cannot create the folder (" +
+                               (ec ? ec.message() : std::string("not a folder")) + ")",
+                           2);
   }
 
   const worlds::World world = worlds::GenerateWorld(scenario.world, scenario.route, scenario.seed);
@@ -46,13 +47,13 @@ void WriteWorld(const WorldArgs& args) {
   const fusion::Extrinsics extrinsics;
   std::string error;
   if (!sim::WriteMjcf(world, scenario.robot, extrinsics, (dir / "world.xml").string(), &error)) {
-    throw ExitError(1, "glio world: " + error);
+    throw glio::InputError("glio world: " + error, 1);
   }
   written += ", world.xml";
   if (args.render) {
     if (!sim::RenderWorldPng(world, scenario.robot, extrinsics, (dir / "scene.png").string(), 1280,
                              720, &error)) {
-      throw ExitError(1, "glio world: " + error);
+      throw glio::InputError("glio world: " + error, 1);
     }
     written += ", scene.png";
   }

@@ -40,9 +40,8 @@ int main(int argc, char** argv) {
     std::cerr << "error: glio: " << glio::OneLine(e.what()) << " (see 'glio --help')\n";
     return 2;
   } catch (const glio::InputError& e) {
-    std::cerr << "error: " << glio::OneLine(e.what()) << '\n';
-    return e.exit_code();
-  } catch (const app::ExitError& e) {
+    // The one error of the project's code: bad input (exit 2) or a run that failed its checks or
+    // its I/O (exit 1); an empty message when the command already said why.
     if (*e.what() != '\0') std::cerr << "error: " << glio::OneLine(e.what()) << '\n';
     return e.exit_code();
   } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
-// The error of bad user input (scenario files, --set, --seed, datasets, trajectory files): one
-// line naming the file, line or option, the key and what was expected. The CLI prints "error:
-// <what()>" and exits with exit_code() (2: bad input).
+// The one error of the project's code that ends a glio command: bad user input (scenario files,
+// --set, --seed, datasets, trajectory and report files, options), one line naming the file, line
+// or option, the key and what was expected, with exit code 2; or a run that failed its own
+// checks or its I/O midway, exit code 1. main maps it once: it prints "error: <what()>" (nothing
+// for an empty message) and exits with exit_code() (exit codes: DESIGN.md).
 #pragma once
 
 #include <cstdio>

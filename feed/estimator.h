@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,8 @@ class Estimator {
   virtual std::vector<fusion::StampedPose> Poses() const = 0;
   // The GLIO core behind the estimator, if it is one (its counters go into the report).
   virtual const fusion::Odometry* Core() const { return nullptr; }
+  // The core's decision on the last fix given to AddGnss, if the estimator is a GLIO core.
+  virtual std::optional<fusion::GnssFixDecision> LastGnssDecision() const { return std::nullopt; }
 };
 
 // fusion::Odometry as an Estimator.
@@ -38,14 +41,16 @@ class OdometryEstimator : public Estimator {
   OdometryEstimator(const fusion::Config& config, const fusion::Extrinsics& extrinsics)
       : odometry_(config, extrinsics) {}
   void AddImu(const fusion::ImuSample& sample) override { odometry_.AddImu(sample); }
-  void AddGnss(const fusion::GnssFix& fix) override { odometry_.AddGnss(fix); }
+  void AddGnss(const fusion::GnssFix& fix) override { last_gnss_ = odometry_.AddGnss(fix); }
   void AddScan(const fusion::PointCloud& cloud) override { odometry_.AddScan(cloud); }
   void Flush() override { odometry_.Flush(); }
   std::vector<fusion::StampedPose> Poses() const override { return odometry_.ScanPoses(); }
   const fusion::Odometry* Core() const override { return &odometry_; }
+  std::optional<fusion::GnssFixDecision> LastGnssDecision() const override { return last_gnss_; }
 
  private:
   fusion::Odometry odometry_;
+  std::optional<fusion::GnssFixDecision> last_gnss_;
 };
 
 // A named in-process estimator: the loop calls `make` once per run.

@@ -1,6 +1,7 @@
 #include "feed/feeder.h"
 
 #include <chrono>
+#include <optional>
 #include <utility>
 
 namespace feed {
@@ -14,7 +15,7 @@ double SecondsSince(Clock::time_point t0) {
 
 }  // namespace
 
-void Feeder::Add(FeedTarget target) { slots_.push_back({std::move(target), 0}); }
+void Feeder::Add(FeedTarget target) { slots_.push_back({std::move(target)}); }
 
 // One timed call into an estimator; with a fault observer the core's counters are read before
 // and after, so that each fault is credited with what the core counted.
@@ -34,18 +35,16 @@ void Feeder::Call(Slot* slot, double t_s, const Fn& add) {
 }
 
 // The fix as the run saw it, with the core's health decision (a GLIO core in a mode that uses
-// GNSS: did its accepted count grow?).
+// GNSS: AddGnss's decision on this fix).
 void Feeder::RecordEpoch(Slot* slot, const fusion::GnssFix& fix) {
   harness::GnssEpochRecord epoch;
   epoch.t_s = fix.t_s;
   epoch.status = fix.status;
   epoch.clear_sats = fix.num_sats;
-  if (const fusion::Odometry* core = slot->target.estimator->Core()) {
-    const int accepted = core->GnssCounts().accepted;
-    if (fusion::UsesGnss(core->config().mode)) {
-      epoch.accepted = accepted > slot->gnss_accepted_before;
-    }
-    slot->gnss_accepted_before = accepted;
+  const std::optional<fusion::GnssFixDecision> decision =
+      slot->target.estimator->LastGnssDecision();
+  if (decision && decision->outcome != fusion::GnssOutcome::kIgnored) {
+    epoch.accepted = decision->accepted();
   }
   if (slot->target.gnss != nullptr) slot->target.gnss->push_back(epoch);
 }

@@ -44,7 +44,6 @@ class Feeder {
  private:
   struct Slot {
     FeedTarget target;
-    int gnss_accepted_before = 0;  // the core's accepted count after the previous fix
   };
   template <typename Fn>
   void Call(Slot* slot, double t_s, const Fn& add);

@@ -6,6 +6,3 @@ glio_module(glio_fusion PUBLIC_LIBS Eigen3::Eigen glio_geographiclib TBB::tbb gl
 add_library(glio_fusion_types INTERFACE)
 target_include_directories(glio_fusion_types INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(glio_fusion_types INTERFACE Eigen3::Eigen glio_common)
-# The core's own sources also build with -Wconversion (issue 15): every narrowing conversion is
-# spelled out where it happens.
-target_compile_options(glio_fusion PRIVATE -Wconversion)

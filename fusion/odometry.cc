@@ -55,6 +55,11 @@ Odometry::Odometry(const Config& config, const Extrinsics& extrinsics)
 Odometry::~Odometry() = default;
 Odometry::Odometry(Odometry&&) noexcept = default;
 Odometry& Odometry::operator=(Odometry&&) noexcept = default;
+Odometry::Odometry(const Odometry& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Odometry& Odometry::operator=(const Odometry& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
 
 void Odometry::AddImu(const ImuSample& s) { impl_->AddImu(s); }
 GnssFixDecision Odometry::AddGnss(const GnssFix& f) { return impl_->AddGnss(f); }

@@ -171,6 +171,9 @@ class Odometry {
   ~Odometry();
   Odometry(Odometry&&) noexcept;
   Odometry& operator=(Odometry&&) noexcept;
+  // A copy continues from the same state (a benchmark times scans from one warmed-up core).
+  Odometry(const Odometry& other);
+  Odometry& operator=(const Odometry& other);
 
   void AddImu(const ImuSample& s);
   // Sec. 2.1 (3) and Eqs. (3)-(5): the fix's checks; the decision (also counted in

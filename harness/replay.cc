@@ -305,7 +305,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
       mode_report = m.report;
       errors = std::move(m.errors);
       scored = true;
-    } catch (const AlignmentError& e) {
+    } catch (const glio::InputError& e) {
       score.warnings.push_back(fmt::format("no metrics: {}", e.what()));
     }
   } else if (result.estimate_world.empty()) {

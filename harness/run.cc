@@ -41,7 +41,7 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
   if (!run.core_mode) {
     try {
       return ComputeRunMetrics(inputs, MetricsOptions{});
-    } catch (const AlignmentError& e) {
+    } catch (const glio::InputError& e) {
       RunMetrics failed;
       failed.report.failure = e.what();
       failed.report.passed = false;
@@ -161,12 +161,12 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
   return j;
 }
 
-RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
-  RunOutcome outcome;
-  const std::vector<std::string> modes = options.modes.empty() ? scenario.modes : options.modes;
-  fs::create_directories(options.out_dir);
+namespace {
 
-  // The loop, with a progress bar in sim seconds.
+// The loop, with a progress bar in sim seconds.
+LoopResult RunWithProgress(const Scenario& scenario,
+                           const RunOptions& options,
+                           const std::vector<std::string>& modes) {
   Progress progress("run " + scenario.name, scenario.duration_s, "sim s");
   LoopOptions loop_options;
   loop_options.modes.clear();
@@ -186,15 +186,20 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
                                fmt::format("{:.3f} {:.3f}\n", sim_t, scenario.duration_s));
     }
   };
-  outcome.loop = RunLoop(scenario, loop_options);
+  LoopResult loop = RunLoop(scenario, loop_options);
   reports::WriteFileAtomic(
       progress_file, fmt::format("{:.3f} {:.3f}\n", scenario.duration_s, scenario.duration_s));
-  const LoopResult& loop = outcome.loop;
   if (!options.quiet) {
     progress.Finish(fmt::format("RTF {:.1f}x", loop.sim_s / std::max(loop.wall_s, 1e-9)));
   }
+  return loop;
+}
 
-  // Metrics of every mode, against the same truth.
+// Metrics of every mode, against the same truth, and the scenario's own thresholds. Returns
+// every mode's error rows.
+std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* outcome_ptr) {
+  RunOutcome& outcome = *outcome_ptr;
+  const LoopResult& loop = outcome.loop;
   reports::RunReport& report = outcome.report;
   report.scenario = scenario.name;
   report.seed = scenario.seed;
@@ -224,13 +229,20 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
     r.passed = !ModeFailed(mode, outcome.failed_checks);
   }
   report.passed = outcome.failed_checks.empty();
+  return all_errors;
+}
 
-  // The run folder: scene.png first (index.html links it), then reports::WriteRunFolder, which
-  // writes report.json last so that a complete report.json marks a finished run.
+// The run folder: scene.png first (index.html links it), then reports::WriteRunFolder, which
+// writes report.json last so that a complete report.json marks a finished run.
+void WriteRun(const Scenario& scenario,
+              const RunOptions& options,
+              const RunOutcome& outcome,
+              std::vector<reports::ErrorRow> all_errors) {
+  const LoopResult& loop = outcome.loop;
   if (!loop.injected.empty()) WriteFaultTruth(options.out_dir, loop.injected, loop.fault_events);
   if (options.images) WriteRunImages(scenario, outcome, options.out_dir);
   reports::RunFolder folder;
-  folder.report = report;
+  folder.report = outcome.report;
   folder.truth = loop.truth;
   for (const ModeRun& run : loop.modes) {
     if (!run.estimate_orchard.empty())
@@ -240,8 +252,20 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   folder.errors = std::move(all_errors);
   folder.scenario_yaml = ScenarioToYaml(scenario);
   reports::WriteRunFolder(options.out_dir, folder, options.images ? &loop.world : nullptr);
-  fs::remove(progress_file);
+}
 
+}  // namespace
+
+RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
+  RunOutcome outcome;
+  const std::vector<std::string> modes = options.modes.empty() ? scenario.modes : options.modes;
+  fs::create_directories(options.out_dir);
+  outcome.loop = RunWithProgress(scenario, options, modes);
+  std::vector<reports::ErrorRow> all_errors = ScoreRun(scenario, &outcome);
+  WriteRun(scenario, options, outcome, std::move(all_errors));
+  fs::remove((fs::path(options.out_dir) / kRunProgressFile).string());
+  const LoopResult& loop = outcome.loop;
+  const reports::RunReport& report = outcome.report;
   if (!options.quiet) {
     std::fputs(FormatSummaryTable(report).c_str(), stdout);
     for (const std::string& f : outcome.failed_checks) std::printf("FAILED %s\n", f.c_str());

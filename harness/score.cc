@@ -23,7 +23,7 @@ fusion::GnssStatus StatusOf(const std::string& state) {
   return fusion::GnssStatus::kNone;
 }
 
-// Scores one estimate against the folder's truth; throws AlignmentError when it cannot be.
+// Scores one estimate against the folder's truth; throws glio::InputError when it cannot be.
 RunMetrics ScoreOne(const reports::RunFolder& folder,
                     const FolderContext& context,
                     const std::string& name,
@@ -118,7 +118,7 @@ std::vector<std::pair<std::string, std::string>> AddEstimatesToRunFolder(
         PutMode(x.name, m.report, m.errors, &folder);
         PutEstimate(x.name, anchored, &folder);
         continue;
-      } catch (const AlignmentError& e) {
+      } catch (const glio::InputError& e) {
         failure = e.what();
       }
     }

@@ -176,6 +176,35 @@ double RunFractionDone(const std::string& run_dir) {
   return std::clamp(done / total, 0.0, 1.0);
 }
 
+namespace {
+
+// Starts the glio child of one sweep run in its (fresh) folder; its output goes to the run's own
+// log, keeping the sweep's terminal readable. Returns posix_spawn's result.
+int SpawnRun(const SweepPlan& plan,
+             const SweepOptions& options,
+             const SweepRun& run,
+             const fs::path& dir,
+             pid_t* pid) {
+  fs::remove_all(dir);  // a partial folder from a killed sweep is redone from scratch
+  fs::create_directories(dir);
+  std::vector<std::string> args = RunArguments(plan, run, dir.string());
+  args.insert(args.begin(), options.glio_exe);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = (dir / "run.log").string();
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  const int rc =
+      posix_spawn(pid, options.glio_exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc;
+}
+
+}  // namespace
+
 SweepOutcome RunSweep(const SweepPlan& plan,
                       const SweepOptions& options,
                       const std::function<void(double, int)>& on_progress) {
@@ -203,24 +232,8 @@ SweepOutcome RunSweep(const SweepPlan& plan,
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       const SweepRun* run = todo[next++];
       const fs::path dir = runs_root / run->name;
-      fs::remove_all(dir);  // a partial folder from a killed sweep is redone from scratch
-      fs::create_directories(dir);
-      std::vector<std::string> args = RunArguments(plan, *run, dir.string());
-      args.insert(args.begin(), options.glio_exe);
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      // Child output goes to the run's own log, keeping the sweep's terminal readable.
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      const std::string log = (dir / "run.log").string();
-      posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                       0644);
-      posix_spawn_file_actions_adddup2(&actions, 1, 2);
       pid_t pid = 0;
-      const int rc =
-          posix_spawn(&pid, options.glio_exe.c_str(), &actions, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&actions);
+      const int rc = SpawnRun(plan, options, *run, dir, &pid);
       if (rc != 0) {
         ++outcome.failed;
         outcome.failed_runs.push_back(run->name);

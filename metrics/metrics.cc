@@ -14,7 +14,7 @@ TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
   TrajectoryMetrics m;
   m.association = Associate(gt, est, options.max_time_diff_s);
   if (m.association.size() < 3) {
-    throw AlignmentError(fmt::format(
+    throw glio::InputError(fmt::format(
         "only {} pose(s) of the estimate match the ground truth within {} s (need >= 3): "
         "check that both files use the same clock",
         m.association.size(), options.max_time_diff_s));

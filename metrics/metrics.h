@@ -48,7 +48,7 @@ struct TrajectoryMetrics {
   reports::KittiBlock kitti;
 };
 
-// Throws AlignmentError when fewer than 3 pairs match or the positions are degenerate. The
+// Throws glio::InputError when fewer than 3 pairs match or the positions are degenerate. The
 // condition of the alignment is measured, never thrown: an ill-conditioned one is a warning.
 TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
                                        const Trajectory& est,

@@ -24,7 +24,7 @@ struct Moments {
 Moments ComputeMoments(const std::vector<Eigen::Vector3d>& x,
                        const std::vector<Eigen::Vector3d>& y) {
   if (x.size() != y.size() || x.empty()) {
-    throw AlignmentError("alignment needs the same, non-zero number of points on both sides");
+    throw glio::InputError("alignment needs the same, non-zero number of points on both sides");
   }
   const double n = static_cast<double>(x.size());
   Moments m;
@@ -90,7 +90,7 @@ Similarity Umeyama(const std::vector<Eigen::Vector3d>& x,
   int rank = 0;
   for (int i = 0; i < 3; ++i) rank += d[i] > std::numeric_limits<double>::epsilon() ? 1 : 0;
   if (rank < 2) {
-    throw AlignmentError(
+    throw glio::InputError(
         "degenerate covariance rank: the matched positions span fewer than 2 directions, "
         "Umeyama alignment is not possible");
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "reports/tum_io.h"
 
 namespace harness {
@@ -22,13 +23,6 @@ enum class AlignMode { kSe3, kSim3, kPosYaw, kNone };
 // Parses "se3" | "sim3" | "posyaw" | "none"; false for anything else.
 bool ParseAlignMode(const std::string& text, AlignMode* mode);
 const char* ToString(AlignMode mode);
-
-// Thrown when the positions do not determine an alignment (fewer than 2 independent directions,
-// evo's "Degenerate covariance rank").
-class AlignmentError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // p_gt ~= scale * R_gt_est * p_est + t_gt_est.
 struct Similarity {

@@ -163,7 +163,7 @@ TEST(MetricsAlign, HandComputedUmeyamaWithReflectionCase) {
   EXPECT_NEAR(S.R_gt_est.determinant(), 1.0, 1e-12);  // planar: a proper rotation, no mirror
   // Collinear points: degenerate rank, as evo refuses.
   EXPECT_THROW(Umeyama({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, false),
-               AlignmentError);
+               glio::InputError);
 }
 
 TEST(MetricsAlign, MetricsInvariantUnderRigidTransformOfTheEstimate) {
@@ -265,7 +265,7 @@ TEST(MetricsKitti, HandComputedScaleError) {
 TEST(MetricsEvaluate, TooFewMatchesIsAnError) {
   std::vector<Eigen::Vector3d> z3(3, Eigen::Vector3d::Zero());
   EXPECT_THROW(EvaluateTrajectories(Make({0, 1, 2}, z3), Make({10, 11, 12}, z3), MetricsOptions{}),
-               AlignmentError);
+               glio::InputError);
 }
 
 }  // namespace
