@@ -2,12 +2,11 @@
 // line every 5 s otherwise, so CI logs stay short.
 #include "harness/progress.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace harness {
 

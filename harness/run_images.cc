@@ -22,7 +22,8 @@ Eigen::Vector4f Rgba(const reports::Color& c) {
 
 }  // namespace
 
-bool WriteScenePng(const Scenario& scenario, const worlds::World& world,
+bool WriteScenePng(const Scenario& scenario,
+                   const worlds::World& world,
                    const reports::Trajectory& truth,
                    const std::vector<std::pair<std::string, reports::Trajectory>>& estimates,
                    const std::string& png_path) {
@@ -62,7 +63,8 @@ bool WriteScenePng(const Scenario& scenario, const worlds::World& world,
   return true;
 }
 
-bool WriteRunImages(const Scenario& scenario, const RunOutcome& outcome,
+bool WriteRunImages(const Scenario& scenario,
+                    const RunOutcome& outcome,
                     const std::string& out_dir) {
   std::vector<std::pair<std::string, reports::Trajectory>> estimates;
   for (const ModeRun& run : outcome.loop.modes) {

@@ -17,11 +17,13 @@ struct RunOutcome;
 
 // Renders scene.png of a finished run into out_dir. Failures (no GL context) are reported on
 // stderr and leave the other files in place; returns false then.
-bool WriteRunImages(const Scenario& scenario, const RunOutcome& outcome,
+bool WriteRunImages(const Scenario& scenario,
+                    const RunOutcome& outcome,
                     const std::string& out_dir);
 
 // The same from data read back from a run folder (`glio render --scene`).
-bool WriteScenePng(const Scenario& scenario, const worlds::World& world,
+bool WriteScenePng(const Scenario& scenario,
+                   const worlds::World& world,
                    const reports::Trajectory& truth,
                    const std::vector<std::pair<std::string, reports::Trajectory>>& estimates,
                    const std::string& png_path);

@@ -1,6 +1,7 @@
-// Seeded random numbers for the world generator and the simulator: one stream per consumer, derived from the scenario seed.
-// std::normal_distribution is not fixed by the standard, so the Gaussian transform is ours
-// (Marsaglia polar method over the engine's fixed output): bit-identical across toolchains.
+// Seeded random numbers for the world generator and the simulator: one stream per consumer, derived
+// from the scenario seed. std::normal_distribution is not fixed by the standard, so the Gaussian
+// transform is ours (Marsaglia polar method over the engine's fixed output): bit-identical across
+// toolchains.
 #pragma once
 
 #include <cmath>

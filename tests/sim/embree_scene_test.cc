@@ -1,9 +1,10 @@
 // Tests the Embree orchard scene (sim/embree_scene.h): surfaces are told apart and canopy
 // crossings are counted.
-#include "test_meshes.h"
 #include "sim/embree_scene.h"
 
 #include <gtest/gtest.h>
+
+#include "test_meshes.h"
 
 namespace sim {
 namespace {

@@ -1,12 +1,13 @@
 // Tests the canopy-degraded GNSS model (sim/gnss.h): constellation, sky view through the
 // canopy, receiver state machine (outages, re-fix times) and per-state error statistics.
-#include "test_meshes.h"
 #include "sim/gnss.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
+
+#include "test_meshes.h"
 
 namespace sim {
 namespace {
