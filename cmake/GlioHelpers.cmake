@@ -1,6 +1,7 @@
-# Warnings per target (KISS-ICP style); errors only with GLIO_WERROR (CI).
+# Warnings per target (KISS-ICP style, with -Wconversion: every narrowing of a number is spelled
+# out where it happens); errors only with GLIO_WERROR (CI).
 function(glio_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
   if(GLIO_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

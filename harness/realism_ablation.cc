@@ -86,30 +86,31 @@ void WritePicture(const std::vector<AblationRow>& rows,
     c.DrawText(8, y - 8, FormatNumber(v, 3) + " m", s);
   }
   for (std::size_t vi = 0; vi < variants.size(); ++vi) {
-    const double gx = x0 + 20 + vi * group_w;
+    const double gx = x0 + 20 + static_cast<double>(vi * group_w);
     for (std::size_t mi = 0; mi < modes.size(); ++mi) {
       for (const AblationRow& r : rows) {
         if (r.variant != variants[vi] || r.mode != modes[mi]) continue;
         const double h = (y1 - y0) * r.ate_trans_rmse_m / top;
         const reports::Color col = reports::ModeColor(r.mode, static_cast<int>(mi));
-        c.FillRect(gx + mi * bar_w, y1 - h, gx + (mi + 1) * bar_w - 3, y1, col);
+        c.FillRect(gx + static_cast<double>(mi * bar_w), y1 - h,
+                   gx + static_cast<double>((mi + 1) * bar_w) - 3, y1, col);
         if (r.row_switches > 0.0) {
           reports::TextStyle w;
           w.scale = 1.5;
           w.color = reports::palette::kVermillion;
-          c.DrawText(gx + mi * bar_w, y1 - h - 18, "R", w);
+          c.DrawText(gx + static_cast<double>(mi * bar_w), y1 - h - 18, "R", w);
         }
       }
     }
     reports::TextStyle l;
     l.scale = 1.6;
-    c.DrawText(gx, y1 + 12 + 18 * (vi % 2), variants[vi], l);
+    c.DrawText(gx, y1 + 12 + static_cast<double>(18 * (vi % 2)), variants[vi], l);
   }
   for (std::size_t mi = 0; mi < modes.size(); ++mi) {
     reports::TextStyle m;
     m.scale = 2.0;
     m.color = reports::ModeColor(modes[mi], static_cast<int>(mi));
-    c.DrawText(x0 + 20 + 120.0 * mi, 680, modes[mi], m);
+    c.DrawText(x0 + 20 + 120.0 * static_cast<double>(mi), 680, modes[mi], m);
   }
   reports::TextStyle note;
   note.scale = 1.7;

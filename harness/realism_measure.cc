@@ -135,12 +135,13 @@ void FoliageStats(const RunSamples& run, const worlds::World& world, RealismRepo
   curves.canopy_depth_hist.assign(20, 0.0);
   for (double d : depth) {
     curves.canopy_depth_hist[std::min<std::size_t>(19, static_cast<std::size_t>(d * 20.0))] +=
-        1.0 / std::max<std::size_t>(1, depth.size());
+        1.0 / static_cast<double>(std::max<std::size_t>(1, depth.size()));
   }
-  const double inner =
-      depth.empty() ? 0.0 : std::count_if(depth.begin(), depth.end(), [](double d) {
-                              return d < 0.8;
-                            }) / static_cast<double>(depth.size());
+  const double inner = depth.empty()
+                           ? 0.0
+                           : static_cast<double>(std::count_if(depth.begin(), depth.end(),
+                                                               [](double d) { return d < 0.8; })) /
+                                 static_cast<double>(depth.size());
   report->stats.push_back({"foliage", "canopy returns inside 0.8 of the crown radius",
                            100.0 * inner, "%",
                            "throughout the crown: returns come from the whole foliage volume",
@@ -225,7 +226,8 @@ void TerrainStats(const Scenario& scenario,
                            t.rut_depth_m > 0.0});
   const std::vector<double>& a = run.vertical_accel_mps2;
   double var = 0.0;
-  const double mean = a.empty() ? 0.0 : std::accumulate(a.begin(), a.end(), 0.0) / a.size();
+  const double mean =
+      a.empty() ? 0.0 : std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(a.size());
   for (double v : a) var += (v - mean) * (v - mean);
   const double rms = a.empty() ? 0.0 : std::sqrt(var / static_cast<double>(a.size()));
   report->stats.push_back({"terrain", "IMU vertical vibration while driving (RMS, incl. noise)",
@@ -245,7 +247,8 @@ void GnssStats(const RunSamples& run, RealismReport* report) {
     for (const sim::GnssTruth& g : run.gnss) {
       if (g.state == states[k]) err.push_back(g.error_enu_m.head<2>().norm());
     }
-    report->stats.push_back({"gnss", std::string("epochs ") + names[k], 100.0 * err.size() / n, "%",
+    report->stats.push_back({"gnss", std::string("epochs ") + names[k],
+                             100.0 * static_cast<double>(err.size()) / n, "%",
                              k == 0 ? "86 % of epochs at the 8 mm level (RTK, moving harvester "
                                       "under canopy)"
                                     : "-",

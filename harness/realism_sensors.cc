@@ -93,7 +93,8 @@ void LidarStats(const Scenario& scenario, RealismReport* report) {
   }
   double mean = 0.0, var = 0.0;
   if (!residual.empty()) {
-    mean = std::accumulate(residual.begin(), residual.end(), 0.0) / residual.size();
+    mean = std::accumulate(residual.begin(), residual.end(), 0.0) /
+           static_cast<double>(residual.size());
     for (double e : residual) var += (e - mean) * (e - mean);
     var /= static_cast<double>(residual.size());
   }

@@ -77,8 +77,8 @@ void DepthPanel(reports::Canvas* c, const Panel& p, const RealismCurves& curves)
   const std::vector<double>& h = curves.canopy_depth_hist;
   const double top = std::max(0.05, h.empty() ? 0.0 : *std::max_element(h.begin(), h.end()));
   for (std::size_t i = 0; i < h.size(); ++i) {
-    const Eigen::Vector2d a = p.Map(i / 20.0 + 0.004, 0.0);
-    const Eigen::Vector2d b = p.Map((i + 1) / 20.0 - 0.004, h[i] / (1.1 * top));
+    const Eigen::Vector2d a = p.Map(static_cast<double>(i) / 20.0 + 0.004, 0.0);
+    const Eigen::Vector2d b = p.Map(static_cast<double>(i + 1) / 20.0 - 0.004, h[i] / (1.1 * top));
     c->FillRect(a.x(), b.y(), b.x(), a.y(), reports::palette::kGreen);
   }
   reports::TextStyle s;
@@ -148,7 +148,8 @@ void GnssPanel(reports::Canvas* c, const Panel& p, const RealismCurves& k) {
     std::vector<double> e = errors;
     std::sort(e.begin(), e.end());
     std::vector<Eigen::Vector2d> pts;
-    for (std::size_t i = 0; i < e.size(); ++i) pts.push_back(map(e[i], (i + 1.0) / e.size()));
+    for (std::size_t i = 0; i < e.size(); ++i)
+      pts.push_back(map(e[i], (static_cast<double>(i) + 1.0) / static_cast<double>(e.size())));
     const reports::Color col = reports::GnssStateColor(state);
     c->DrawPolyline(pts, col, 3.0);
     reports::TextStyle s;

@@ -80,12 +80,12 @@ Canvas RenderCompare(const std::vector<ComparedRun>& runs, int width_px) {
     for (std::size_t k = 0; k < modes.size(); ++k) {
       TextStyle label = PlotSmallStyle();
       label.align = TextAlign::kCentre;
-      canvas.DrawText(ax.X(k + 0.5), ax.bottom_px + 6, modes[k], label);
+      canvas.DrawText(ax.X(static_cast<double>(k) + 0.5), ax.bottom_px + 6, modes[k], label);
       for (int i = 0; i < n; ++i) {
         const ModeReport* m = runs[static_cast<std::size_t>(i)].report.Find(modes[k]);
         if (m == nullptr || !m->failure.empty()) continue;
         const double w = 0.8 / n;
-        const double x0 = k + 0.1 + i * w;
+        const double x0 = static_cast<double>(k) + 0.1 + i * w;
         canvas.FillRect(ax.X(x0), ax.Y(value(*m)), ax.X(x0 + 0.85 * w), ax.Y(0.0),
                         RunShade(modes[k], static_cast<int>(k), i, n));
       }

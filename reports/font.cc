@@ -43,7 +43,7 @@ Eigen::Vector2d TextSize(const std::string& text, double scale) {
   const std::vector<std::string> lines = Lines(text);
   double width = 0.0;
   for (const std::string& line : lines) width = std::max(width, LineWidth(line));
-  const double height = (lines.size() - 1) * kLineHeight + kGlyphHeight;
+  const double height = static_cast<double>(lines.size() - 1) * kLineHeight + kGlyphHeight;
   return Eigen::Vector2d(width * scale, height * scale);
 }
 
@@ -83,7 +83,7 @@ Eigen::Vector4d Canvas::DrawText(double x,
     const double lx = style.align == TextAlign::kLeft     ? left
                       : style.align == TextAlign::kCentre ? left + 0.5 * (size.x() - line_w)
                                                           : left + size.x() - line_w;
-    const double ly = y + li * kLineHeight * style.scale;
+    const double ly = y + static_cast<double>(li) * kLineHeight * style.scale;
     const int n = stb_easy_font_print(0.0f, 0.0f, line.data(), nullptr, quads.data(),
                                       static_cast<int>(quads.size() * sizeof(FontVertex)));
     for (int q = 0; q < n; ++q) {

@@ -323,16 +323,18 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
                   palette::kWhite);
   const int modes = static_cast<int>(f.report->runs.size());
   for (std::size_t g = 0; g < lengths.size(); ++g) {
-    canvas.DrawText(ax.X(g + 0.5), ax.bottom_px + 6, fmt::format("{:g} m", lengths[g]), [] {
-      TextStyle s = PlotSmallStyle();
-      s.align = TextAlign::kCentre;
-      return s;
-    }());
+    canvas.DrawText(ax.X(static_cast<double>(g) + 0.5), ax.bottom_px + 6,
+                    fmt::format("{:g} m", lengths[g]), [] {
+                      TextStyle s = PlotSmallStyle();
+                      s.align = TextAlign::kCentre;
+                      return s;
+                    }());
     int k = 0;
     for (const auto& [mode, r] : f.report->runs) {
       const Color c = ModeColor(mode, k);
       const double w = 0.8 / std::max(1, modes);
-      const double x0 = g + 0.1 + k * w, x1 = x0 + 0.8 * w, xm = 0.5 * (x0 + x1);
+      const double x0 = static_cast<double>(g) + 0.1 + k * w, x1 = x0 + 0.8 * w,
+                   xm = 0.5 * (x0 + x1);
       ++k;
       for (const RpeSegment& s : r.rpe_segments) {
         if (s.length_m != lengths[g]) continue;

@@ -160,8 +160,9 @@ SkyView LookAtTheSky(const GnssModel& model,
   epoch->above_mask_sats = static_cast<int>(sky.size());
   epoch->visible_sats = static_cast<int>(view.tracked_los.size());
   epoch->clear_sats = static_cast<int>(view.clear_los.size());
-  epoch->blocked_fraction =
-      sky.empty() ? 1.0 : 1.0 - static_cast<double>(view.clear_los.size()) / sky.size();
+  epoch->blocked_fraction = sky.empty() ? 1.0
+                                        : 1.0 - static_cast<double>(view.clear_los.size()) /
+                                                    static_cast<double>(sky.size());
   epoch->pdop_clear = PositionDop(view.clear_los);
   view.pdop_tracked = PositionDop(view.tracked_los);
   return view;

@@ -23,7 +23,8 @@ TEST(DatasetBadInput, TruncatedBagIsAnError) {
   harness::WriteDataset(path, log, {});
   const auto size = std::filesystem::file_size(path);
   for (double keep : {0.9, 0.5, 0.1}) {
-    std::filesystem::resize_file(path, static_cast<std::uintmax_t>(size * keep));
+    std::filesystem::resize_file(path,
+                                 static_cast<std::uintmax_t>(static_cast<double>(size) * keep));
     const std::string error = ErrorOf(path);
     EXPECT_NE(error.find("truncated"), std::string::npos) << keep << ": " << error;
     EXPECT_NE(error.find(path), std::string::npos) << error;

@@ -51,7 +51,7 @@ TEST(DatasetMcapBadInput, TruncatedFileIsAnError) {
   const std::string path = Recording("truncated.mcap", false);
   const std::string good = Bytes(path);
   for (double keep : {0.99, 0.5, 0.1}) {
-    Put(path, good.substr(0, static_cast<std::size_t>(good.size() * keep)));
+    Put(path, good.substr(0, static_cast<std::size_t>(static_cast<double>(good.size()) * keep)));
     EXPECT_ERROR(path, "no closing magic: truncated");
   }
   Put(path, good.substr(0, 30));

@@ -27,7 +27,7 @@ double Ate(const Odometry& odo, const testing::Trajectory& traj) {
   for (const StampedPose& p : odo.ScanPoses()) {
     sum += ((T0 * p.T_world_body).translation() - traj(p.t_s).translation()).squaredNorm();
   }
-  return std::sqrt(sum / std::max<std::size_t>(1, odo.ScanPoses().size()));
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, odo.ScanPoses().size())));
 }
 
 auto ExactGnss(const Sequence& s) {
@@ -246,7 +246,7 @@ TEST(Odometry, FaultsAreCountedAndStateStaysBounded) {
   double next_scan = 3.05, next_gnss = 0.05;
   int scan_index = 0;
   for (long i = 1; i <= static_cast<long>(13.0 / imu_dt); ++i) {
-    const double t = i * imu_dt;
+    const double t = static_cast<double>(i) * imu_dt;
     if (t > 7.0 && t < 7.3) continue;  // IMU gap of 0.3 s
     odo.AddImu(testing::ImuAt(s.traj, t, s.ex));
     if (i == 1500) odo.AddImu(testing::ImuAt(s.traj, t - 0.5, s.ex));  // out of order

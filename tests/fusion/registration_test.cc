@@ -20,7 +20,9 @@ TEST(VoxelMap, NearestEqualsBruteForce) {
   map.AddPoints(pts);
   const std::vector<Eigen::Vector3f> stored = map.Points();
   for (int i = 0; i < 300; ++i) {
-    const Eigen::Vector3f q(rng.Uniform(-5, 5), rng.Uniform(-5, 5), rng.Uniform(-1, 1));
+    const Eigen::Vector3f q(static_cast<float>(rng.Uniform(-5, 5)),
+                            static_cast<float>(rng.Uniform(-5, 5)),
+                            static_cast<float>(rng.Uniform(-1, 1)));
     const float radius = static_cast<float>(rng.Uniform(0.05, 1.2));
     float best = radius * radius;
     bool found = false;
@@ -42,7 +44,7 @@ TEST(VoxelMap, NearestEqualsBruteForce) {
 TEST(VoxelMap, CapsPointsPerVoxelAndRemovesFarVoxels) {
   VoxelMap map(1.0, 5);
   std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 100; ++i) pts.emplace_back(0.01f * i, 0.5f, 0.5f);
+  for (int i = 0; i < 100; ++i) pts.emplace_back(0.01f * static_cast<float>(i), 0.5f, 0.5f);
   map.AddPoints(pts);
   EXPECT_EQ(map.NumVoxels(), 1u);
   EXPECT_LE(map.NumPoints(), 5u);
@@ -73,7 +75,8 @@ TEST(VoxelMap, MemoryStaysBoundedOverALongDrive) {
       scan.emplace_back(x + r * std::cos(a), r * std::sin(a), 0.0f);
     }
     for (int post = -30; post <= 30; post += 3) {
-      for (float z = 0.0f; z < 2.0f; z += 0.1f) scan.emplace_back(x + post, 1.75f, z);
+      for (float z = 0.0f; z < 2.0f; z += 0.1f)
+        scan.emplace_back(x + static_cast<float>(post), 1.75f, z);
     }
     map.AddPoints(scan);
     map.RemoveFar(Eigen::Vector3f(x, 0.0f, 0.0f), 60.0f);

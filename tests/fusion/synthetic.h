@@ -310,7 +310,7 @@ void RunSequence(Odo* odo,
   double next_scan = first_scan_s;
   double next_gnss = gnss_hz > 0.0 ? 0.5 / gnss_hz : 1e300;
   for (long i = 1; i <= n_imu; ++i) {
-    const double t = i * imu_dt;
+    const double t = static_cast<double>(i) * imu_dt;
     odo->AddImu(ImuAt(traj, t, ex));
     while (next_gnss <= t) {
       GnssFix f = gnss(next_gnss);

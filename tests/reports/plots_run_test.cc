@@ -62,7 +62,8 @@ int CountNear(const Canvas& c, Color colour) {
 TEST(PlotsRun, FiguresShowTheErrorsAndTheBoxes) {
   auto [gt, est] = AlongY();
   // The last quarter drifts 1 m to the side: the map's worst colour must appear, red.
-  for (std::size_t i = 150; i < est.size(); ++i) est.position_m[i].x() += 0.02 * (i - 150);
+  for (std::size_t i = 150; i < est.size(); ++i)
+    est.position_m[i].x() += 0.02 * static_cast<double>(i - 150);
   RunFigures f;
   f.title = "test";
   f.truth = gt;

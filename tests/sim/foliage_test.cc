@@ -78,7 +78,7 @@ TEST(FoliageMediumTest, ReturnsAreSpreadThroughTheCrownDepth) {
   std::sort(depth.begin(), depth.end());
   const double norm = 1.0 - std::exp(-mu * chord);
   for (double q : {0.1, 0.25, 0.5, 0.75, 0.9}) {
-    const double x = depth[static_cast<std::size_t>(q * depth.size())];
+    const double x = depth[static_cast<std::size_t>(q * static_cast<double>(depth.size()))];
     EXPECT_NEAR((1.0 - std::exp(-mu * x)) / norm, q, 0.015) << "quantile " << q;
   }
   EXPECT_GE(depth.front(), -1e-4);

@@ -135,7 +135,7 @@ TEST(TreeMotionTest, SweepPointsLieOnTheTrunkSwayedToTheirFiringTimes) {
     on_unswayed += on_trunk(Eigen::Matrix3d::Identity()) ? 1 : 0;
   }
   EXPECT_EQ(on_swayed, static_cast<int>(cloud.size()));
-  EXPECT_LT(on_unswayed, 0.7 * cloud.size());
+  EXPECT_LT(on_unswayed, 0.7 * static_cast<double>(cloud.size()));
 }
 
 TEST(TreeMotionTest, UnposedMovingSceneGivesTheStaticSweep) {

@@ -94,7 +94,7 @@ TEST(Wind, ReleasedTreeRingsAtItsFirstModeWithItsDamping) {
     }
   }
   ASSERT_GE(up.size(), 5u);
-  const double f_hz = (up.size() - 1) / (up.back() - up.front());
+  const double f_hz = static_cast<double>(up.size() - 1) / (up.back() - up.front());
   const double fd_hz = tree.omega_radps / (2.0 * kPi) * std::sqrt(1.0 - 0.05 * 0.05);
   EXPECT_NEAR(f_hz, fd_hz, 0.02 * fd_hz);
   ASSERT_GE(peaks.size(), 6u);

@@ -72,7 +72,7 @@ TEST(GenerateTest, RowAndTreeSpacingMatchTheConfigWithinTheJitter) {
       double mean_y = 0.0;
       for (const Tree* t : trees) {
         EXPECT_LE(std::abs(t->base_m.y() - row * config.row_spacing_m), jitter + 1e-9);
-        mean_y += t->base_m.y() / trees.size();
+        mean_y += t->base_m.y() / static_cast<double>(trees.size());
       }
       EXPECT_NEAR(mean_y, row * config.row_spacing_m, jitter);
       // Gaps are whole multiples of the spacing (missing trees) up to twice the jitter.
@@ -129,7 +129,7 @@ TEST(GenerateTest, MissingTreesFollowTheProbability) {
   const World world = GenerateWorld(config, RouteConfig{}, 2);
   const double positions =
       config.rows * (std::floor(config.row_length_m / config.tree_spacing_m) + 1);
-  EXPECT_NEAR(1.0 - world.trees.size() / positions, 0.2, 0.03);
+  EXPECT_NEAR(1.0 - static_cast<double>(world.trees.size()) / positions, 0.2, 0.03);
 }
 
 TEST(GenerateTest, TerrainHasTheConfiguredAmplitudeSlopeAndExtent) {
