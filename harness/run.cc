@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <iterator>
 
 #include "glio_git_commit.h"  // generated: GLIO_GIT_COMMIT
 #include "harness/fault_scores.h"
@@ -163,6 +164,10 @@ nlohmann::ordered_json CheckExpect(const std::string& mode,
 
 namespace {
 
+std::string ProgressFile(const std::string& out_dir) {
+  return (fs::path(out_dir) / kRunProgressFile).string();
+}
+
 // The loop, with a progress bar in sim seconds.
 LoopResult RunWithProgress(const Scenario& scenario,
                            const RunOptions& options,
@@ -174,7 +179,7 @@ LoopResult RunWithProgress(const Scenario& scenario,
   loop_options.in_process = options.in_process;
   // progress.txt ("sim_s_done sim_s_total"), about once a wall second, lets a sweep show the
   // progress within its running children; it is removed when the folder is written.
-  const std::string progress_file = (fs::path(options.out_dir) / kRunProgressFile).string();
+  const std::string progress_file = ProgressFile(options.out_dir);
   double last_written_s = -1.0;
   loop_options.on_progress = [&](double sim_t, double wall_s) {
     if (!options.quiet) {
@@ -206,12 +211,11 @@ std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* ou
   report.git = GitCommit();
   const std::vector<OutageInterval> scheduled = ScheduledOutages(scenario);
   std::vector<reports::ErrorRow> all_errors;
-  std::vector<RunMetrics> metrics;
   for (const ModeRun& run : loop.modes) {
     RunMetrics m = ScoreModeRun(loop, run, scheduled, &outcome.failed_checks);
-    all_errors.insert(all_errors.end(), m.errors.begin(), m.errors.end());
-    report.runs.emplace_back(run.mode, m.report);
-    metrics.push_back(std::move(m));
+    all_errors.insert(all_errors.end(), std::make_move_iterator(m.errors.begin()),
+                      std::make_move_iterator(m.errors.end()));
+    report.runs.emplace_back(run.mode, std::move(m.report));
   }
 
   // The scenario's own thresholds.
@@ -263,7 +267,7 @@ RunOutcome RunScenario(const Scenario& scenario, const RunOptions& options) {
   outcome.loop = RunWithProgress(scenario, options, modes);
   std::vector<reports::ErrorRow> all_errors = ScoreRun(scenario, &outcome);
   WriteRun(scenario, options, outcome, std::move(all_errors));
-  fs::remove((fs::path(options.out_dir) / kRunProgressFile).string());
+  fs::remove(ProgressFile(options.out_dir));
   const LoopResult& loop = outcome.loop;
   const reports::RunReport& report = outcome.report;
   if (!options.quiet) {
