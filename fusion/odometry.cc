@@ -67,7 +67,7 @@ void Odometry::AddScan(const PointCloud& c) { impl_->AddScan(c); }
 void Odometry::Flush() { impl_->Flush(); }
 StampedPose Odometry::LatestPose() const { return impl_->LatestPose(); }
 std::vector<Eigen::Vector3d> Odometry::DeskewedScan() const { return impl_->DeskewedScan(); }
-const State& Odometry::state() const { return impl_->state_; }
+State Odometry::state() const { return impl_->PublicState(); }
 const std::vector<StampedPose>& Odometry::ScanPoses() const { return impl_->scan_poses_; }
 const ScanRecord& Odometry::LastRecord() const { return impl_->last_record_; }
 const std::vector<ScanRecord>& Odometry::Records() const { return impl_->records_; }
@@ -98,6 +98,26 @@ Eigen::Isometry3d Odometry::Impl::WorldFromEnu() const {
                                : alignment_.T_world_enu();
 }
 
+State Odometry::Impl::PublicState() const {
+  // The observer's state in the output frame: the filter's correction C (identity without it)
+  // changes only when a sweep is processed, as the observer's state does.
+  const Eigen::Isometry3d C = OutputCorrection();
+  State s;
+  s.t_s = observer_.nav.t_s;
+  s.T_world_body = C * observer_.nav.T_world_body();
+  s.v_world_body_mps = C.linear() * observer_.nav.v_world_body;
+  s.accel_bias_mps2 = observer_.accel_bias_mps2;
+  s.gyro_bias_radps = observer_.gyro_bias_radps;
+  s.T_world_enu = WorldFromEnu();
+  s.initialized = initialized_;
+  s.gnss_origin_set = alignment_.has_translation();
+  s.gnss_yaw_known = alignment_.has_yaw();
+  s.gnss_healthy = gnss_healthy_;
+  s.registration_ok = registration_ok_;
+  s.degraded = degraded_;
+  return s;
+}
+
 StampedPose Odometry::Impl::LatestPose() const {
   StampedPose p;
   if (!UsesImu()) {
@@ -123,7 +143,7 @@ void Odometry::Impl::AddScan(const PointCloud& c) {
   // (sweep end 2.9999 s, calibration done at 3.0 s): it is before initialisation, not out of
   // order (it was counted as out of order in every simulated run).
   const bool first_sweep = last_scan_end_s_ < -1e299 && !pending_scan_;
-  if (!state_.initialized || (first_sweep && t_end < observer_.nav.t_s)) {
+  if (!initialized_ || (first_sweep && t_end < observer_.nav.t_s)) {
     ++faults_.scans_before_init;
     return;
   }
@@ -190,19 +210,10 @@ void Odometry::Impl::ProcessScan(const PointCloud& cloud, double t_end) {
 
 void Odometry::Impl::PublishScan(
     double t_end, bool registered, Clock::time_point t0, Clock::time_point t4, ScanRecord* rec) {
-  const Eigen::Isometry3d C = OutputCorrection();
-  state_.t_s = t_end;
-  state_.T_world_body = C * observer_.nav.T_world_body();
-  state_.v_world_body_mps = C.linear() * observer_.nav.v_world_body;
-  state_.accel_bias_mps2 = observer_.accel_bias_mps2;
-  state_.gyro_bias_radps = observer_.gyro_bias_radps;
-  state_.T_world_enu = WorldFromEnu();
-  state_.gnss_origin_set = alignment_.has_translation();
-  state_.gnss_yaw_known = alignment_.has_yaw();
-  state_.registration_ok = registered;
-  state_.initialized = true;
-  state_.degraded = (UsesLidar() && !registered) || rec->faults != 0;
-  scan_poses_.push_back({t_end, state_.T_world_body});
+  initialized_ = true;
+  registration_ok_ = registered;
+  degraded_ = (UsesLidar() && !registered) || rec->faults != 0;
+  scan_poses_.push_back({t_end, OutputCorrection() * observer_.nav.T_world_body()});
   if (UsesImu()) RepropagateLive();
   const auto t5 = Clock::now();
   rec->times.map_ms = Ms(t4, t5);

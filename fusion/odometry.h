@@ -183,7 +183,8 @@ class Odometry {
   // Processes a scan still waiting for IMU data (IMU extrapolated to its end).
   void Flush();
 
-  const State& state() const;
+  // The estimate at the last processed scan's end, built from the estimator's state.
+  State state() const;
   // IMU-propagated body pose at the latest IMU time (high rate; lo: the last scan pose).
   StampedPose LatestPose() const;
   const std::vector<StampedPose>& ScanPoses() const;

@@ -32,7 +32,7 @@ bool Odometry::Impl::LosesGnssTrack() {
 GnssFixDecision Odometry::Impl::RejectFix(GnssReject reason) {
   ++scan_gnss_rejected_;
   scan_gnss_reject_ = reason;
-  state_.gnss_healthy = false;
+  gnss_healthy_ = false;
   return {GnssOutcome::kRejected, reason};
 }
 
@@ -55,7 +55,7 @@ GnssFixDecision Odometry::Impl::AddGnss(const GnssFix& f) {
     ++gnss_counts_.rejected_few_satellites;
     return RejectFix(status);
   }
-  if (!state_.initialized) {
+  if (!initialized_) {
     ++gnss_counts_.rejected_not_aligned;
     return RejectFix(GnssReject::kNotAligned);
   }
@@ -71,7 +71,7 @@ GnssFixDecision Odometry::Impl::AddGnss(const GnssFix& f) {
   health_streak_ = 0;
   ++gnss_counts_.accepted;
   ++scan_gnss_accepted_;
-  state_.gnss_healthy = true;
+  gnss_healthy_ = true;
   fixes_.push_back(a);
   while (fixes_.size() > 64) fixes_.pop_front();
   return {GnssOutcome::kAccepted, GnssReject::kNone};

@@ -27,6 +27,8 @@ struct Odometry::Impl {
   void AddScan(const PointCloud& c);
   void Flush();
   StampedPose LatestPose() const;
+  // odometry.h's State: derived from the estimator's state on each call, never stored.
+  State PublicState() const;
   std::vector<Eigen::Vector3d> DeskewedScan() const;
 
   struct AcceptedFix {
@@ -175,9 +177,12 @@ struct Odometry::Impl {
   Extrinsics extrinsics_;
   Eigen::Vector3d gravity_world_mps2_;
 
-  // Estimator state.
-  State state_;
+  // Estimator state: the observer's, and the health of the start and of the last sweep.
   ObserverState observer_;
+  bool initialized_ = false;      // IMU calibration done (lo: the first sweep processed)
+  bool gnss_healthy_ = false;     // the last fix passed the checks
+  bool registration_ok_ = false;  // the last sweep registered with enough correspondences
+  bool degraded_ = false;         // the last sweep: no registration, or a fault
   ImuCalibration calibration_;
   std::vector<ImuSample> calibration_samples_;
   std::deque<ImuSample> imu_buffer_;  // raw samples from the last one <= state time onwards

@@ -21,7 +21,7 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     scan_imu_gap_ = true;
   }
   last_imu_t_s_ = s.t_s;
-  if (!state_.initialized) {
+  if (!initialized_) {
     // Sec. 2.1 (2): collect the static period.
     calibration_samples_.push_back(s);
     if (s.t_s - calibration_samples_.front().t_s >= config_.imu.calibration_s)
@@ -46,11 +46,7 @@ void Odometry::Impl::FinishCalibration(double t_s) {
   observer_.nav.q_world_body = calibration_.q_world_body;
   observer_.gyro_bias_radps = calibration_.gyro_bias_radps;
   observer_.accel_bias_mps2 = calibration_.accel_bias_mps2;
-  state_.initialized = true;
-  state_.t_s = t_s;
-  state_.T_world_body = observer_.nav.T_world_body();
-  state_.gyro_bias_radps = observer_.gyro_bias_radps;
-  state_.accel_bias_mps2 = observer_.accel_bias_mps2;
+  initialized_ = true;
   live_ = observer_.nav;
   live_has_prev_ = false;
 }
