@@ -20,6 +20,9 @@ option(GLIO_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" 
 option(GLIO_WERROR "Treat warnings as errors (CI)" OFF)
 option(BUILD_BENCHMARKS "Build the glio_bench Google Benchmark executable" ON)
 option(BUILD_TESTING "Build the tests" ON)
+# OFF: no unit-test executables (label unit); the scenario and slurm tests stay. CI builds its
+# Release tree so, because it runs the unit label in the sanitizer build (scripts/test).
+option(GLIO_UNIT_TESTS "Build the unit tests (label unit)" ON)
 # The Node packages of the MCAP interoperability tests: scripts/setup installs them into build/npm
 # of the source tree, which every build folder (build-asan/ too) uses.
 set(GLIO_NPM_DIR "${PROJECT_SOURCE_DIR}/build/npm" CACHE PATH "npm prefix with the MCAP test modules")
