@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> SplitList(const std::string& text) {
+// The values of `--vary key=a,b,c`, empty ones kept (ParseVary reports them).
+std::vector<std::string> SplitVaryValues(const std::string& text) {
   std::vector<std::string> out;
   std::string current;
   for (char c : text) {
@@ -73,7 +74,7 @@ SweepAxis ParseVary(const std::string& spec) {
   }
   SweepAxis axis;
   axis.key = spec.substr(0, eq);
-  axis.values = SplitList(spec.substr(eq + 1));
+  axis.values = SplitVaryValues(spec.substr(eq + 1));
   std::set<std::string> seen;
   for (const std::string& v : axis.values) {
     if (v.empty()) {

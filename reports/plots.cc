@@ -14,7 +14,6 @@ namespace reports {
 
 namespace {
 
-constexpr Color kTruthColor{20, 20, 20, 255};
 constexpr Color kSwitchColor{190, 0, 80, 255};
 
 bool InAny(const std::vector<TimeInterval>& intervals, double t) {

@@ -12,6 +12,9 @@
 
 namespace reports {
 
+// The ground truth's colour in every figure.
+inline constexpr Color kTruthColor{20, 20, 20, 255};
+
 // Text styles of the figures: titles (scale 3) and labels (scale 2).
 TextStyle PlotTitleStyle();
 TextStyle PlotSmallStyle(Color color = palette::kBlack);

@@ -18,7 +18,6 @@ namespace reports {
 
 namespace {
 
-constexpr Color kTruthColor{20, 20, 20, 255};
 constexpr Color kHeadlandColor{235, 225, 200, 255};
 constexpr Color kTurnColor{205, 225, 240, 255};
 constexpr double kTurnRate_radps = 0.15;  // truth yaw rate above which a stretch is a turn
