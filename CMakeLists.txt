@@ -4,8 +4,8 @@ project(glio_sim VERSION 0.1.0 LANGUAGES C CXX)
 # GLIO-sim: the GLIO fusion core (fusion/) and the orchard simulation-in-the-loop harness.
 # Module targets: glio_common (header-only units), glio_fusion_types (header-only messages),
 # glio_fusion, glio_feed (the sensor-message stream and its feeder), glio_worlds, glio_sim,
-# glio_harness, glio_reports, and the
-# `glio` CLI. Dependency rule (DESIGN.md): fusion and worlds link nothing of ours.
+# glio_reports, glio_metrics, glio_datasets, glio_replay (a recording through the core, no
+# simulator), glio_harness, and the `glio` CLI. Dependency rule (DESIGN.md): fusion and worlds link nothing of ours.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,7 +39,7 @@ if(GLIO_SANITIZE)
 endif()
 
 # Every module library target; each folder owns its own CMakeLists.txt.
-foreach(module common fusion feed worlds sim reports metrics datasets harness app)
+foreach(module common fusion feed worlds sim reports metrics datasets replay harness app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -53,9 +53,9 @@ add_custom_target(glio_git_commit
           -P ${PROJECT_SOURCE_DIR}/cmake/GlioGitCommit.cmake
   BYPRODUCTS ${GLIO_GIT_COMMIT_HEADER}
   COMMENT "Commit of the source tree")
-if(TARGET glio_harness)
-  add_dependencies(glio_harness glio_git_commit)
-  target_include_directories(glio_harness PRIVATE ${PROJECT_BINARY_DIR}/generated)
+if(TARGET glio_reports)
+  add_dependencies(glio_reports glio_git_commit)
+  target_include_directories(glio_reports PRIVATE ${PROJECT_BINARY_DIR}/generated)
 endif()
 
 if(BUILD_TESTING)

@@ -13,8 +13,8 @@
 #include "datasets/dataset.h"
 #include "harness/loop.h"
 #include "harness/progress.h"
-#include "harness/replay.h"
 #include "harness/run.h"
+#include "replay/replay.h"
 
 namespace app {
 namespace {
@@ -45,7 +45,7 @@ void Replay(const ReplayArgs& args) {
                     static_cast<std::size_t>(args.threads));
   }
   PrepareOutputFolder(args.out_dir, "--out");
-  harness::ReplayOptions options;
+  replay::ReplayOptions options;
   options.dataset = args.dataset;
   options.preset = args.preset;
   options.read.lidar_topic = args.lidar_topic;
@@ -62,19 +62,19 @@ void Replay(const ReplayArgs& args) {
       progress->Update(static_cast<double>(done));
     };
   }
-  harness::ReplayResult result;
+  replay::ReplayResult result;
   reports::Trajectory gt;
   // Unusable input is a glio::InputError (exit code 2), mapped in main.
-  result = harness::RunReplay(options, config);
+  result = replay::RunReplay(options, config);
   gt = args.gt_path.empty() ? result.truth
-                            : harness::ReadGroundTruthFile(args.gt_path, result.scan_stamps_s,
-                                                           result.metadata.extrinsics.T_body_lidar);
+                            : replay::ReadGroundTruthFile(args.gt_path, result.scan_stamps_s,
+                                                          result.metadata.extrinsics.T_body_lidar);
   const double n = static_cast<double>(result.scan_ms.size());
   const std::string speed =
       fmt::format("{:.1f} scans/s", result.fusion_s > 0 ? n / result.fusion_s : 0.0);
   if (progress) progress->Finish(speed);
-  const harness::ReplayScore score =
-      harness::WriteReplayFolder(args.out_dir, options, config, result, gt);
+  const replay::ReplayScore score =
+      replay::WriteReplayFolder(args.out_dir, options, config, result, gt);
   for (const std::string& w : result.read.warnings)
     std::fprintf(stderr, "warning: %s\n", glio::OneLine(w).c_str());
   for (const std::string& w : score.warnings)

@@ -1,7 +1,7 @@
 // The feeder: hands the sensor-message stream, in its order and without look-ahead, to one or
 // more estimators, timing every call and recording every GNSS fix offered with the core's health
 // decision. The stream's source does not matter: the simulation loop (harness/loop.h) pushes
-// sim::Next's sensor messages, a replay (harness/replay.h) the dataset reader's, so a recording
+// sim::Next's sensor messages, a replay (replay/replay.h) the dataset reader's, so a recording
 // replayed is fed exactly as the loop fed it. Needs no simulator and no dataset format.
 //
 //   feed::Feeder feeder;

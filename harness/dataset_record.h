@@ -1,6 +1,6 @@
 // Recording a scenario: the simulator's message stream written to a dataset (ROS1 bag or
 // KITTI-style folder) in the order sim::Next publishes it, the order the loop feeds the core,
-// so that replaying the recording gives the loop's estimate bit for bit (harness/replay.h).
+// so that replaying the recording gives the loop's estimate bit for bit (replay/replay.h).
 #pragma once
 
 #include <cstddef>

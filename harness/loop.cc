@@ -13,10 +13,11 @@
 #include <variant>
 
 #include "common/input_error.h"
-#include "common/pose_interpolation.h"
+#include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "harness/fault_scores.h"
 #include "harness/simulation.h"
+#include "metrics/metrics_anchor.h"
 
 namespace harness {
 
@@ -41,27 +42,6 @@ reports::Trajectory ToTrajectory(const std::vector<fusion::StampedPose>& poses,
 
 }  // namespace
 
-std::vector<double> ScanTimesMs(const std::vector<fusion::ScanRecord>& records) {
-  std::vector<double> out;
-  out.reserve(records.size());
-  for (const fusion::ScanRecord& r : records) out.push_back(r.times.total_ms);
-  return out;
-}
-
-reports::MemoryBlock MemoryFromRecords(const std::vector<fusion::ScanRecord>& records) {
-  constexpr double kMb = 1024.0 * 1024.0;
-  reports::MemoryBlock m;
-  for (const fusion::ScanRecord& r : records) {
-    m.local_map_mb_max = std::max(m.local_map_mb_max, static_cast<double>(r.local_map_bytes) / kMb);
-  }
-  if (!records.empty()) {
-    m.local_map_mb_final = static_cast<double>(records.back().local_map_bytes) / kMb;
-    m.keyframe_map_mb = static_cast<double>(records.back().keyframe_map_bytes) / kMb;
-    m.keyframes = static_cast<int>(records.back().keyframes);
-  }
-  return m;
-}
-
 fusion::Mode ParseMode(const std::string& name) {
   if (std::optional<fusion::Mode> mode = FindMode(name)) return *mode;
   throw glio::InputError(
@@ -74,38 +54,6 @@ std::optional<fusion::Mode> FindMode(const std::string& name) {
     if (name == fusion::ToString(mode)) return mode;
   }
   return std::nullopt;
-}
-
-Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double t_s) {
-  const std::size_t n = trajectory.size();
-  if (n == 0) return Eigen::Isometry3d::Identity();
-  if (t_s <= trajectory.t_s.front()) return trajectory.Pose(0);
-  if (t_s >= trajectory.t_s.back()) return trajectory.Pose(n - 1);
-  const auto it = std::upper_bound(trajectory.t_s.begin(), trajectory.t_s.end(), t_s);
-  const std::size_t j = static_cast<std::size_t>(it - trajectory.t_s.begin());
-  const std::size_t i = j - 1;
-  const double span = trajectory.t_s[j] - trajectory.t_s[i];
-  const double a = span > 0.0 ? (t_s - trajectory.t_s[i]) / span : 0.0;
-  return glio::InterpolatePose(trajectory.position_m[i], trajectory.rotation[i],
-                               trajectory.position_m[j], trajectory.rotation[j], a);
-}
-
-reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
-                                        const reports::Trajectory& in) {
-  reports::Trajectory out;
-  out.Reserve(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const Eigen::Isometry3d T = T_a_b * in.Pose(i);
-    out.Push(in.t_s[i], T.translation(), Eigen::Quaterniond(T.linear()));
-  }
-  return out;
-}
-
-Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
-                                const reports::Trajectory& estimate_world) {
-  if (truth.empty() || estimate_world.empty()) return Eigen::Isometry3d::Identity();
-  const Eigen::Isometry3d T_orchard_body = InterpolatePose(truth, estimate_world.t_s.front());
-  return T_orchard_body * estimate_world.Pose(0).inverse();
 }
 
 namespace {
@@ -170,7 +118,7 @@ void FinishCore(const reports::Trajectory& truth, Core* c) {
   c->estimator->Flush();
   if (const fusion::Odometry* core = c->estimator->Core()) {
     c->run.records = core->Records();
-    c->run.scan_ms = ScanTimesMs(c->run.records);
+    c->run.scan_ms = feed::ScanTimesMs(c->run.records);
     c->run.faults = core->Faults();
     c->run.gnss_counts = core->GnssCounts();
   }

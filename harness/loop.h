@@ -29,12 +29,6 @@ fusion::Mode ParseMode(const std::string& name);
 // The built-in mode of that name; empty for any other name (an external estimator's).
 std::optional<fusion::Mode> FindMode(const std::string& name);
 
-// The fusion time of each processed scan, from the core's own stage timer (a scan that waited
-// for IMU data is timed in the call that processed it).
-std::vector<double> ScanTimesMs(const std::vector<fusion::ScanRecord>& records);
-// Local-map peak and final size and the keyframe map at the end, from the core's records.
-reports::MemoryBlock MemoryFromRecords(const std::vector<fusion::ScanRecord>& records);
-
 // One fusion mode's result.
 struct ModeRun {
   std::string mode;
@@ -45,7 +39,7 @@ struct ModeRun {
   fusion::FaultCounters faults;
   fusion::GnssCounters gnss_counts;
   std::vector<GnssEpochRecord> gnss;  // every epoch, with this mode's health decision
-  std::vector<double> scan_ms;        // ScanTimesMs(records)
+  std::vector<double> scan_ms;        // feed::ScanTimesMs(records)
   std::vector<int> faults_detected;   // per injected fault: the core's counts in its window
   double fusion_wall_s = 0.0;
   // The GLIO core's mode; empty for an in-process estimator of the user.
@@ -76,19 +70,5 @@ struct LoopOptions {
 
 // Builds the world and the simulator from the scenario and runs the loop to duration_s.
 LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options);
-
-// Anchors an estimate in the orchard frame by its first pose: T_orchard_world maps the first
-// estimated pose onto the truth at the same time (truth interpolated). Errors of the estimate
-// in the orchard frame are then those a robot starting from a known pose would see, with no
-// knowledge of the future (unlike a whole-trajectory alignment).
-Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
-                                const reports::Trajectory& estimate_world);
-
-// Every pose of `in` (frame b) mapped into frame a: T_a_b * pose.
-reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
-                                        const reports::Trajectory& in);
-
-// Truth pose at time t_s (linear/slerp interpolation, clamped at the ends).
-Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double t_s);
 
 }  // namespace harness

@@ -1,5 +1,5 @@
 // A run folder holds everything measured in one frame, the orchard frame of the world: the
-// estimates are anchored there by their first pose (harness/loop.h, AnchorToTruth).
+// estimates are anchored there by their first pose (metrics/metrics_anchor.h, AnchorToTruth).
 #include "harness/run.h"
 
 #include <fmt/format.h>
@@ -7,13 +7,14 @@
 #include <filesystem>
 #include <iterator>
 
-#include "glio_git_commit.h"  // generated: GLIO_GIT_COMMIT
+#include "feed/core_counts.h"
 #include "harness/fault_scores.h"
 #include "harness/progress.h"
 #include "harness/run_images.h"
 #include "harness/scenario_loader.h"
 #include "harness/score.h"
 #include "metrics/metrics.h"
+#include "reports/git_commit.h"
 #include "reports/run_folder.h"
 
 namespace harness {
@@ -50,7 +51,7 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
     }
   }
   RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
-  FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
+  feed::FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
   // Injected faults beside what the core counted, with error and recovery per fault.
   AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, *run.core_mode,
                      &m.report.faults, failed_checks);
@@ -59,54 +60,12 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
 
 }  // namespace
 
-std::string GitCommit() { return GLIO_GIT_COMMIT; }
-
 bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks) {
   const std::string prefix = mode + ": ";
   for (const std::string& f : failed_checks) {
     if (f.compare(0, prefix.size(), prefix) == 0) return true;
   }
   return false;
-}
-
-nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& f,
-                                  const std::vector<fusion::ScanRecord>& records) {
-  nlohmann::ordered_json j;
-  j["empty_scans"] = f.empty_scans;
-  j["scans_with_nan"] = f.scans_with_nan;
-  j["nan_points"] = f.nan_points;
-  j["malformed_scans"] = f.malformed_scans;
-  j["imu_gaps"] = f.imu_gaps;
-  j["gnss_jumps"] = f.gnss_jumps;
-  j["out_of_order_imu"] = f.out_of_order_imu;
-  j["out_of_order_scans"] = f.out_of_order_scans;
-  j["out_of_order_gnss"] = f.out_of_order_gnss;
-  j["registration_failures"] = f.registration_failures;
-  j["scans_before_init"] = f.scans_before_init;
-  j["imu_inconsistent"] = f.imu_inconsistent;
-  j["lidar_gaps"] = f.lidar_gaps;
-  int rho = 0;
-  for (const fusion::ScanRecord& r : records) rho += r.rho_fallback ? 1 : 0;
-  j["rho_fallbacks"] = rho;
-  return j;
-}
-
-void FillCoreCounts(const fusion::FaultCounters& faults,
-                    const fusion::GnssCounters& gnss,
-                    const std::vector<fusion::ScanRecord>& records,
-                    reports::ModeReport* report) {
-  report->faults = FaultsJson(faults, records);
-  report->memory = MemoryFromRecords(records);
-  report->gnss.accepted = gnss.accepted;
-  report->gnss.rejected = gnss.received - gnss.accepted;
-  // The GNSS filter's own rejections (fusion/gnss_filter.h), of fixes that passed the checks
-  // above, and its re-alignments.
-  report->faults["gnss_rejected_innovation"] = gnss.rejected_innovation;
-  report->faults["gnss_rejected_displacement"] = gnss.rejected_displacement;
-  report->faults["gnss_realignments"] = gnss.realignments;
-  report->faults["gnss_drift_scale_max"] = gnss.drift_scale_max;
-  report->faults["gnss_latency_s"] = gnss.latency_s;
-  report->faults["gnss_restarts"] = gnss.restarts;
 }
 
 nlohmann::ordered_json CheckExpect(const std::string& mode,
@@ -208,7 +167,7 @@ std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* ou
   reports::RunReport& report = outcome.report;
   report.scenario = scenario.name;
   report.seed = scenario.seed;
-  report.git = GitCommit();
+  report.git = reports::GitCommit();
   const std::vector<OutageInterval> scheduled = ScheduledOutages(scenario);
   std::vector<reports::ErrorRow> all_errors;
   for (const ModeRun& run : loop.modes) {

@@ -48,18 +48,4 @@ std::string FormatSummaryTable(const reports::RunReport& report);
 // True when a failed check names `mode` ("mode: ..." as CheckExpect and the fault checks write).
 bool ModeFailed(const std::string& mode, const std::vector<std::string>& failed_checks);
 
-// The "faults" block of a mode's report: the core's fault counters and the rho fallbacks.
-nlohmann::ordered_json FaultsJson(const fusion::FaultCounters& faults,
-                                  const std::vector<fusion::ScanRecord>& records);
-
-// What the core itself counted, into a mode's report: faults, map memory and the GNSS fixes it
-// accepted and rejected (shared by `glio run` and `glio replay`).
-void FillCoreCounts(const fusion::FaultCounters& faults,
-                    const fusion::GnssCounters& gnss,
-                    const std::vector<fusion::ScanRecord>& records,
-                    reports::ModeReport* report);
-
-// The git commit the binary was built from ("unknown" outside a checkout).
-std::string GitCommit();
-
 }  // namespace harness

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "common/input_error.h"
-#include "harness/loop.h"
 #include "harness/scenario_loader.h"
+#include "metrics/metrics_anchor.h"
 #include "worlds/generate.h"
 
 namespace harness {
@@ -79,11 +79,6 @@ std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario) {
     out.push_back(OutageInterval{o.start_s, o.start_s + o.duration_s, "scheduled"});
   }
   return out;
-}
-
-reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
-                                  const reports::Trajectory& estimate) {
-  return TransformTrajectory(AnchorToTruth(truth, estimate), estimate);
 }
 
 FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder& folder) {

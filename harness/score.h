@@ -39,10 +39,6 @@ FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder
 // The scenario's scheduled outages as scored intervals (a 0 s one included: cause "none").
 std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario);
 
-// Every pose of `estimate` mapped so that its first pose lies on the truth at that time.
-reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
-                                  const reports::Trajectory& estimate);
-
 // Adds (or replaces, by name) the estimates in the run folder `dir`: report.json, the est files,
 // errors.csv, trajectory.png, errors.png and index.html. Returns the names of the estimates that
 // failed (given as failed, or unscorable: fewer than 3 poses matching the truth in time), each

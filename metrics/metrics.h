@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "metrics/metrics_align.h"
+#include "metrics/metrics_anchor.h"
 #include "metrics/metrics_associate.h"
 #include "metrics/metrics_ate.h"
 #include "metrics/metrics_kitti.h"

@@ -1,6 +1,6 @@
 # One folder of tests per module (label unit); slurm/ needs a Slurm (label slurm); benchmarks in
 # bench/ (glio_bench).
-foreach(module fusion worlds sim reports metrics datasets harness app slurm)
+foreach(module fusion worlds sim reports metrics datasets replay harness app slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

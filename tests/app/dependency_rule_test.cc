@@ -1,7 +1,8 @@
 // Checks the dependency rule of DESIGN.md on the sources: every module includes only the modules
 // below it; fusion/ and worlds/ include no simulator, rendering, I/O-format or CLI library (fusion/
 // not even worlds/); feed/ (the message stream and the feeder) no simulator and no dataset format;
-// the outside libraries of one module (MuJoCo, the ROS formats, CLI11) stay in it.
+// replay/ (a recording through the core) no simulator and nothing of the harness above it; the
+// outside libraries of one module (MuJoCo, the ROS formats, CLI11) stay in it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,8 +60,9 @@ const std::vector<std::string> kExternal = {
 // The project's modules, bottom to top (DESIGN.md): each may include only the modules listed as
 // below it. fusion/'s message types (types.h, extrinsics.h: the header-only glio_fusion_types)
 // are open to the simulator and the data modules; the core itself only to harness/ and app/.
-const std::vector<std::string> kModules = {"common",  "fusion", "worlds",   "sim",     "reports",
-                                           "metrics", "feed",   "datasets", "harness", "app"};
+const std::vector<std::string> kModules = {"common",  "fusion",  "worlds", "sim",
+                                           "reports", "metrics", "feed",   "datasets",
+                                           "replay",  "harness", "app"};
 const std::vector<std::pair<std::string, std::vector<std::string>>> kAllowed = {
     {"common", {}},
     {"fusion", {"common/"}},
@@ -69,14 +71,16 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kAllowed = {
      {"common/", "worlds/", "fusion/types.h", "fusion/extrinsics.h", "feed/sensor_message.h"}},
     {"reports", {"common/", "worlds/"}},
     {"metrics", {"common/", "worlds/", "reports/", "fusion/types.h", "fusion/extrinsics.h"}},
-    {"feed", {"common/", "fusion/", "metrics/"}},
+    {"feed", {"common/", "fusion/", "reports/", "metrics/"}},
     {"datasets",
      {"common/", "reports/", "fusion/types.h", "fusion/extrinsics.h", "feed/sensor_message.h"}},
+    {"replay", {"common/", "fusion/", "reports/", "metrics/", "feed/", "datasets/"}},
     {"harness",
-     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "feed/", "datasets/"}},
+     {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "feed/", "datasets/",
+      "replay/"}},
     {"app",
      {"common/", "fusion/", "worlds/", "sim/", "reports/", "metrics/", "feed/", "datasets/",
-      "harness/"}},
+      "replay/", "harness/"}},
 };
 
 // Outside libraries that belong to one module: the simulator's physics and rendering, the ROS
@@ -165,6 +169,13 @@ TEST(DependencyRule, FeedNeedsNoSimulatorAndNoDatasetFormat) {
   ExpectNoForbiddenIncludes(
       "feed", {"mujoco", "embree", "GL/", "osmesa", "rosbag", "ros/", "sensor_msgs", "yaml-cpp/",
                "app/", "harness/", "sim/", "datasets/", "worlds/generate"});
+}
+
+// A replay runs the core on a recording, real or simulated: no simulator (physics, rays,
+// rendering) and nothing of the harness or the CLI above it.
+TEST(DependencyRule, ReplayNeedsNoSimulator) {
+  ExpectNoForbiddenIncludes("replay", {"mujoco", "embree", "GL/", "EGL/", "osmesa", "app/",
+                                       "harness/", "sim/", "worlds/generate", "CLI/"});
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 
 #include "harness/dataset_record.h"
 #include "harness/loop.h"
-#include "harness/replay.h"
 #include "harness/scenario_loader.h"
+#include "replay/replay.h"
 #include "reports/tum_io.h"
 #include "tests/datasets/compare.h"
 
@@ -70,14 +70,14 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   }
   EXPECT_EQ(static_cast<int>(summary.scans), loop.scans);
 
-  harness::ReplayOptions options;
+  replay::ReplayOptions options;
   options.dataset = dataset;
-  const harness::ReplayResult result = harness::RunReplay(options, scenario.fusion);
+  const replay::ReplayResult result = replay::RunReplay(options, scenario.fusion);
   EXPECT_EQ(static_cast<int>(result.read.num_scans), loop.scans);
   EXPECT_EQ(static_cast<int>(result.read.num_imu), loop.imu_messages);
   EXPECT_TRUE(result.read.warnings.empty()) << result.read.warnings.front();
-  const harness::ReplayScore score =
-      harness::WriteReplayFolder(out, options, scenario.fusion, result, result.truth);
+  const replay::ReplayScore score =
+      replay::WriteReplayFolder(out, options, scenario.fusion, result, result.truth);
   EXPECT_TRUE(score.anchored);
   EXPECT_EQ(ReadText(out + "/est.tum"), reports::FormatTum(loop.modes[0].estimate_orchard));
   EXPECT_EQ(ReadText(out + "/gt.tum"), reports::FormatTum(loop.truth));

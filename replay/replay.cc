@@ -1,4 +1,4 @@
-#include "harness/replay.h"
+#include "replay/replay.h"
 
 #include <fmt/format.h>
 
@@ -12,15 +12,15 @@
 #include <sstream>
 
 #include "common/units.h"
+#include "feed/core_counts.h"
 #include "feed/feeder.h"
-#include "harness/loop.h"
-#include "harness/run.h"
 #include "metrics/metrics.h"
+#include "reports/git_commit.h"
 #include "reports/run_folder.h"
 
 using glio::units::kDegToRad;
 
-namespace harness {
+namespace replay {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -88,7 +88,7 @@ bool FindDatasetPreset(const std::string& name, DatasetPreset* preset) {
 ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& config) {
   const Clock::time_point t0 = Clock::now();
   ReplayResult result;
-  ReadOptions read = options.read;
+  harness::ReadOptions read = options.read;
   if (!options.preset.empty()) {
     DatasetPreset preset{};
     if (!FindDatasetPreset(options.preset, &preset)) {
@@ -109,24 +109,25 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
   feed::Feeder feeder;
   double first_t = std::numeric_limits<double>::infinity();
   double last_t = -first_t;
-  const auto sink = [&](const SensorMessage& m) {
+  const auto sink = [&](const feed::SensorMessage& m) {
     if (!estimator) {
       estimator = std::make_unique<feed::OdometryEstimator>(config, result.metadata.extrinsics);
       feeder.Add({estimator.get(), &result.gnss, &result.fusion_s, {}});
     }
-    first_t = std::min(first_t, MessageStamp(m));
-    last_t = std::max(last_t, MessageArrival(m));
-    feeder.Feed(m, MessageArrival(m));
+    first_t = std::min(first_t, harness::MessageStamp(m));
+    last_t = std::max(last_t, harness::MessageArrival(m));
+    feeder.Feed(m, harness::MessageArrival(m));
     if (const auto* cloud = std::get_if<fusion::PointCloud>(&m)) {
       result.scan_stamps_s.push_back(cloud->t_start_s);
     }
   };
-  result.read = ReadDatasetTrajectory(options.dataset, read, sink, &result.metadata, &result.truth);
+  result.read =
+      harness::ReadDatasetTrajectory(options.dataset, read, sink, &result.metadata, &result.truth);
   if (estimator) {
     estimator->Flush();
     const fusion::Odometry& odometry = *estimator->Core();
     result.records = odometry.Records();
-    result.scan_ms = ScanTimesMs(result.records);
+    result.scan_ms = feed::ScanTimesMs(result.records);
     result.faults = odometry.Faults();
     result.gnss_counts = odometry.GnssCounts();
     for (const fusion::StampedPose& p : estimator->Poses()) {
@@ -224,7 +225,7 @@ void WriteReplayJson(const std::string& path,
                      const fusion::Config& config,
                      const ReplayResult& result,
                      const ReplayScore& score) {
-  const ReadReport& rr = result.read;
+  const harness::ReadReport& rr = result.read;
   double sum_ms = 0.0;
   for (double ms : result.scan_ms) sum_ms += ms;
   const double n = static_cast<double>(result.scan_ms.size());
@@ -278,21 +279,20 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   const std::string mode = fusion::ToString(config.mode);
   // Anchor as the loop does: the first estimated pose onto the truth at its time.
   score.anchored = !gt.empty() && !result.estimate_world.empty();
-  score.estimate = score.anchored ? TransformTrajectory(AnchorToTruth(gt, result.estimate_world),
-                                                        result.estimate_world)
-                                  : result.estimate_world;
+  score.estimate =
+      score.anchored ? harness::AnchorOnTruth(gt, result.estimate_world) : result.estimate_world;
 
   reports::RunReport& report = score.report;
   report.scenario = result.metadata.source.empty()
                         ? std::filesystem::path(options.dataset).filename().string()
                         : result.metadata.source;
   report.seed = SeedOf(result.metadata.source);
-  report.git = GitCommit();
+  report.git = reports::GitCommit();
   reports::ModeReport mode_report;
   std::vector<reports::ErrorRow> errors;
   bool scored = false;
   if (score.anchored) {
-    RunInputs inputs;
+    harness::RunInputs inputs;
     inputs.mode = mode;
     inputs.truth = &gt;
     inputs.estimate = &score.estimate;
@@ -301,7 +301,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
     inputs.wall_s = result.total_s;
     inputs.sim_s = result.data_s;
     try {
-      RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
+      harness::RunMetrics m = harness::ComputeRunMetrics(inputs, harness::MetricsOptions{});
       mode_report = m.report;
       errors = std::move(m.errors);
       scored = true;
@@ -317,10 +317,10 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
     score.warnings.push_back("no metrics: the dataset has no ground truth (give --gt FILE)");
   }
   if (!scored) {
-    mode_report.gnss = CountGnss(result.gnss);
-    mode_report.timing = ComputeTiming(result.scan_ms, result.total_s, result.data_s);
+    mode_report.gnss = harness::CountGnss(result.gnss);
+    mode_report.timing = harness::ComputeTiming(result.scan_ms, result.total_s, result.data_s);
   }
-  FillCoreCounts(result.faults, result.gnss_counts, result.records, &mode_report);
+  feed::FillCoreCounts(result.faults, result.gnss_counts, result.records, &mode_report);
   report.runs.emplace_back(mode, mode_report);
   report.passed = true;
 
@@ -347,4 +347,4 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   return score;
 }
 
-}  // namespace harness
+}  // namespace replay

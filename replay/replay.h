@@ -7,7 +7,8 @@
 // reader found and repaired: topics, point-time convention, warnings, timing) and scans.csv.
 // Frames of est.tum: with ground truth (the dataset's truth or --gt) the estimate is anchored in
 // the truth frame by its first pose, as `glio run` anchors it in the orchard frame
-// (harness::AnchorToTruth); without truth it is the core's world frame W (origin at the start).
+// (metrics/metrics_anchor.h, AnchorToTruth); without truth it is the core's world frame W (origin
+// at the start).
 #pragma once
 
 #include <string>
@@ -21,7 +22,7 @@
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace replay {
 
 // Published topic names and extrinsics of a public dataset (the paper's Table 3 runs).
 struct DatasetPreset {
@@ -41,18 +42,18 @@ bool FindDatasetPreset(const std::string& name, DatasetPreset* preset);
 
 struct ReplayOptions {
   std::string dataset;
-  std::string preset;  // empty: none
-  ReadOptions read;    // topic overrides, progress callback
+  std::string preset;         // empty: none
+  harness::ReadOptions read;  // topic overrides, progress callback
 };
 
 struct ReplayResult {
-  ReadReport read;
-  DatasetMetadata metadata;
-  reports::Trajectory estimate_world;  // the core's scan poses, its world frame W
-  reports::Trajectory truth;           // from the dataset (its frame), empty if it has none
-  std::vector<double> scan_stamps_s;   // t_start_s of every scan fed, in order
-  std::vector<GnssEpochRecord> gnss;   // every fix fed, with the core's health decision
-  std::vector<double> scan_ms;         // fusion time per processed scan
+  harness::ReadReport read;
+  harness::DatasetMetadata metadata;
+  reports::Trajectory estimate_world;          // the core's scan poses, its world frame W
+  reports::Trajectory truth;                   // from the dataset (its frame), empty if it has none
+  std::vector<double> scan_stamps_s;           // t_start_s of every scan fed, in order
+  std::vector<harness::GnssEpochRecord> gnss;  // every fix fed, with the core's health decision
+  std::vector<double> scan_ms;                 // fusion time per processed scan
   std::vector<fusion::ScanRecord> records;
   fusion::FaultCounters faults;
   fusion::GnssCounters gnss_counts;
@@ -88,4 +89,4 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
                               const ReplayResult& result,
                               const reports::Trajectory& gt);
 
-}  // namespace harness
+}  // namespace replay

@@ -1,0 +1,1 @@
+glio_module_tests(replay LIBS glio_replay)
