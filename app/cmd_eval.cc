@@ -21,7 +21,7 @@ struct EvalArgs {
   std::string align = "none";  // evo_ape's default
   double rpe_delta = 1.0;
   std::string rpe_unit = "f";  // evo_rpe's default: 1 frame
-  double max_diff_s = harness::kDefaultMaxTimeDiff_s;
+  double max_diff_s = metrics::kDefaultMaxTimeDiff_s;
   std::string json_path;
 };
 
@@ -32,19 +32,19 @@ std::string StatsRow(const char* name, const reports::Stats& s) {
 
 // The evo command lines that give the same numbers (evo's own defaults: no alignment, RPE per
 // 1 frame, t_max_diff 0.01 s, translation part). posyaw has no evo flag.
-std::string EvoCommands(const EvalArgs& args, const harness::MetricsOptions& options) {
-  const char* flag = options.align == harness::AlignMode::kSe3    ? " -a"
-                     : options.align == harness::AlignMode::kSim3 ? " -as"
+std::string EvoCommands(const EvalArgs& args, const metrics::MetricsOptions& options) {
+  const char* flag = options.align == metrics::AlignMode::kSe3    ? " -a"
+                     : options.align == metrics::AlignMode::kSim3 ? " -as"
                                                                   : "";
   std::string common = fmt::format("tum {} {}", args.gt_path, args.est_path);
   if (options.max_time_diff_s != 0.01)
     common += fmt::format(" --t_max_diff {}", options.max_time_diff_s);
   std::string rpe = common;
-  if (options.rpe_delta != 1.0 || options.rpe_unit != harness::RpeUnit::kFrames) {
+  if (options.rpe_delta != 1.0 || options.rpe_unit != metrics::RpeUnit::kFrames) {
     rpe += fmt::format(" --delta {} --delta_unit {}", options.rpe_delta,
-                       harness::ToString(options.rpe_unit));
+                       metrics::ToString(options.rpe_unit));
   }
-  if (options.align == harness::AlignMode::kPosYaw) {
+  if (options.align == metrics::AlignMode::kPosYaw) {
     return "evo: posyaw alignment has no evo flag (rpg_trajectory_evaluation's posyaw); "
            "--align none and the anchored rows are evo_ape " +
            common + "\n";
@@ -56,14 +56,14 @@ std::string EvoCommands(const EvalArgs& args, const harness::MetricsOptions& opt
 }
 
 // The metric options of the command line; bad values are bad input.
-harness::MetricsOptions ParseOptions(const EvalArgs& args) {
-  harness::MetricsOptions options;
-  if (!harness::ParseAlignMode(args.align, &options.align)) {
+metrics::MetricsOptions ParseOptions(const EvalArgs& args) {
+  metrics::MetricsOptions options;
+  if (!metrics::ParseAlignMode(args.align, &options.align)) {
     throw glio::InputError(
         fmt::format("glio eval: --align must be none, posyaw, se3 or sim3 (got '{}')", args.align),
         2);
   }
-  if (!harness::ParseRpeUnit(args.rpe_unit, &options.rpe_unit)) {
+  if (!metrics::ParseRpeUnit(args.rpe_unit, &options.rpe_unit)) {
     throw glio::InputError(
         fmt::format("glio eval: --rpe-unit must be f or m (got '{}')", args.rpe_unit), 2);
   }
@@ -71,7 +71,7 @@ harness::MetricsOptions ParseOptions(const EvalArgs& args) {
     throw glio::InputError(
         fmt::format("glio eval: --rpe-delta must be > 0 (got {})", args.rpe_delta), 2);
   }
-  if (options.rpe_unit == harness::RpeUnit::kFrames &&
+  if (options.rpe_unit == metrics::RpeUnit::kFrames &&
       args.rpe_delta != std::floor(args.rpe_delta)) {
     throw glio::InputError(
         fmt::format("glio eval: --rpe-delta must be a whole number of frames with "
@@ -91,10 +91,10 @@ harness::MetricsOptions ParseOptions(const EvalArgs& args) {
 struct Evaluation {
   std::size_t gt_poses = 0;
   std::size_t est_poses = 0;
-  harness::TrajectoryMetrics metrics;
+  metrics::TrajectoryMetrics metrics;
 };
 
-Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options) {
+Evaluation Evaluate(const EvalArgs& args, const metrics::MetricsOptions& options) {
   // Inputs: malformed files are bad input (exit 2, file:line).
   const reports::Trajectory gt = reports::ReadTum(args.gt_path);
   const reports::Trajectory est = reports::ReadTum(args.est_path);
@@ -104,9 +104,9 @@ Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options
   Evaluation evaluation;
   evaluation.gt_poses = gt.size();
   evaluation.est_poses = est.size();
-  harness::TrajectoryMetrics& m = evaluation.metrics;
+  metrics::TrajectoryMetrics& m = evaluation.metrics;
   try {
-    m = harness::EvaluateTrajectories(gt, est, options);
+    m = metrics::EvaluateTrajectories(gt, est, options);
   } catch (const glio::InputError& e) {
     throw glio::InputError(
         fmt::format("glio eval: {} and {}: {}", args.gt_path, args.est_path, e.what()), 2);
@@ -126,14 +126,14 @@ Evaluation Evaluate(const EvalArgs& args, const harness::MetricsOptions& options
 
 // Table: the aligned figures, and the anchored ones beside them when an alignment was asked.
 std::string FormatTable(const EvalArgs& args,
-                        const harness::MetricsOptions& options,
+                        const metrics::MetricsOptions& options,
                         const Evaluation& evaluation) {
-  const harness::TrajectoryMetrics& m = evaluation.metrics;
+  const metrics::TrajectoryMetrics& m = evaluation.metrics;
   std::string out =
       fmt::format("glio eval: {} poses of {} matched {} of {} (max dt {} s), alignment {}",
                   evaluation.est_poses, args.est_path, m.association.size(), evaluation.gt_poses,
-                  options.max_time_diff_s, harness::ToString(options.align));
-  if (options.align == harness::AlignMode::kSim3)
+                  options.max_time_diff_s, metrics::ToString(options.align));
+  if (options.align == metrics::AlignMode::kSim3)
     out += fmt::format(" (scale {:.6f})", m.alignment.scale);
   out += "\n\n";
   out += fmt::format("{:<16} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}\n", "", "rmse", "mean",
@@ -145,11 +145,11 @@ std::string FormatTable(const EvalArgs& args,
   } else {
     out += StatsRow("ATE rot [deg]", m.ate.rot_deg);
   }
-  if (options.align != harness::AlignMode::kNone) {
+  if (options.align != metrics::AlignMode::kNone) {
     out += StatsRow("anchored [m]", m.ate_anchored.trans_m);
     out += StatsRow("anchored [deg]", m.ate_anchored.rot_deg);
   }
-  const std::string rpe_unit = options.rpe_unit == harness::RpeUnit::kMeters ? "m" : "f";
+  const std::string rpe_unit = options.rpe_unit == metrics::RpeUnit::kMeters ? "m" : "f";
   out += StatsRow("RPE trans [m]", m.rpe.trans_m);
   out += StatsRow("RPE rot [deg]", m.rpe.rot_deg);
   out += fmt::format("  (RPE per {} {})\n", options.rpe_delta, rpe_unit == "m" ? "m" : "frames");
@@ -165,19 +165,19 @@ std::string FormatTable(const EvalArgs& args,
 }
 
 void WriteJson(const EvalArgs& args,
-               const harness::MetricsOptions& options,
-               const harness::TrajectoryMetrics& m) {
+               const metrics::MetricsOptions& options,
+               const metrics::TrajectoryMetrics& m) {
   // JSON: the same ate/rpe/kitti block as report.json, at the top level.
   nlohmann::ordered_json j;
   j["schema"] = reports::kReportSchema;
   j["gt"] = args.gt_path;
   j["est"] = args.est_path;
-  j["align"] = harness::ToString(options.align);
+  j["align"] = metrics::ToString(options.align);
   j["scale"] = m.alignment.scale;
   j["matched_poses"] = m.association.size();
   j["ate"] = reports::ToJson(m.ate);
   j["ate_anchored"] = reports::ToJson(m.ate_anchored);
-  j["alignment"] = reports::ToJson(harness::ToAlignmentBlock(m.condition));
+  j["alignment"] = reports::ToJson(metrics::ToAlignmentBlock(m.condition));
   j["rpe"] = reports::ToJson(m.rpe);
   j["kitti"] = reports::ToJson(m.kitti);
   try {
@@ -188,7 +188,7 @@ void WriteJson(const EvalArgs& args,
 }
 
 void RunEval(const EvalArgs& args) {
-  const harness::MetricsOptions options = ParseOptions(args);
+  const metrics::MetricsOptions options = ParseOptions(args);
   const Evaluation evaluation = Evaluate(args, options);
   std::fputs(FormatTable(args, options, evaluation).c_str(), stdout);
   if (!args.json_path.empty()) WriteJson(args, options, evaluation.metrics);

@@ -27,9 +27,9 @@ struct RecordArgs {
 };
 
 void Record(const RecordArgs& args) {
-  harness::WriteOptions options;
-  harness::ParseDatasetFormat(args.format, &options.format);
-  if (args.zstd && options.format != harness::DatasetFormat::kMcap) {
+  datasets::WriteOptions options;
+  datasets::ParseDatasetFormat(args.format, &options.format);
+  if (args.zstd && options.format != datasets::DatasetFormat::kMcap) {
     throw glio::InputError(
         fmt::format("--zstd: only --format mcap has Zstandard chunks (got --format {})",
                     args.format),
@@ -40,12 +40,12 @@ void Record(const RecordArgs& args) {
   const harness::Scenario scenario = LoadScenarioArgs(args.scenario);
   options.lz4 = args.lz4;
   options.zstd = args.zstd;
-  harness::CloudLayout layout = harness::CloudLayout::kVelodyne;
-  harness::ParseCloudLayout(args.layout, &layout);
-  const harness::DatasetMetadata metadata = harness::RecordMetadata(scenario, layout);
+  datasets::CloudLayout layout = datasets::CloudLayout::kVelodyne;
+  datasets::ParseCloudLayout(args.layout, &layout);
+  const datasets::DatasetMetadata metadata = harness::RecordMetadata(scenario, layout);
   // A path that cannot be created is bad input (exit 2); a failure while writing is not (1): the
   // writer's glio::InputError carries its exit code to main.
-  harness::DatasetWriter writer(args.out_path, metadata, options);
+  datasets::DatasetWriter writer(args.out_path, metadata, options);
   harness::Progress progress("record " + scenario.name, scenario.duration_s, "sim s");
   const harness::RecordSummary summary =
       harness::RecordScenario(scenario, &writer, [&](double t_s, std::size_t scans) {

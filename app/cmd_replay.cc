@@ -86,7 +86,7 @@ void Replay(const ReplayArgs& args) {
         "fusion %.2f ms/scan, %s, %.2f s fusion, %.2f s total for %.1f s of data\n"
         "wrote %s (est.tum in the %s frame)\n",
         args.dataset.c_str(), result.read.num_scans, result.read.num_imu, result.read.num_gnss,
-        harness::ToString(result.read.format), result.read.point_time_convention.c_str(),
+        datasets::ToString(result.read.format), result.read.point_time_convention.c_str(),
         result.read.extrinsics_source.c_str(), n > 0 ? 1e3 * result.fusion_s / n : 0.0,
         speed.c_str(), result.fusion_s, result.total_s, result.data_s, args.out_dir.c_str(),
         score.anchored ? "truth" : "core's world (W)");

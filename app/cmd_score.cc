@@ -29,7 +29,7 @@ harness::ExtraEstimate ReadEstimate(const std::string& spec) {
   }
   harness::ExtraEstimate x;
   x.name = spec.substr(0, eq);
-  if (!harness::IsValidModeName(x.name)) {
+  if (!metrics::IsValidModeName(x.name)) {
     throw glio::InputError(
         fmt::format("glio score: '{}': the name must be 1-64 letters, digits, _ or "
                     "- (got '{}')",

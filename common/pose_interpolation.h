@@ -2,7 +2,7 @@
 // pose b, the translation linear and the rotation slerp. Each caller finds its bracketing pair
 // and the fraction in its own container: the simulator's physics history
 // (sim::InterpolateBodyPose, which renormalises the slerp), the truth of a trajectory
-// (harness::InterpolatePose) and the truth of a KITTI-style folder (its poses.txt).
+// (metrics::InterpolatePose) and the truth of a KITTI-style folder (its poses.txt).
 #pragma once
 
 #include <Eigen/Core>

@@ -13,7 +13,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_point_time.h"
 
-namespace harness {
+namespace datasets {
 
 const char* ToString(DatasetFormat format) {
   switch (format) {
@@ -97,13 +97,13 @@ std::int64_t StampToNs(double t_s) {
 
 }  // namespace internal
 
-double MessageStamp(const SensorMessage& message) {
+double MessageStamp(const feed::SensorMessage& message) {
   if (const auto* imu = std::get_if<fusion::ImuSample>(&message)) return imu->t_s;
   if (const auto* gnss = std::get_if<fusion::GnssFix>(&message)) return gnss->t_s;
   return std::get<fusion::PointCloud>(message).t_start_s;
 }
 
-double MessageArrival(const SensorMessage& message) {
+double MessageArrival(const feed::SensorMessage& message) {
   const auto* cloud = std::get_if<fusion::PointCloud>(&message);
   if (cloud == nullptr) return MessageStamp(message);
   float last_s = 0.0f;
@@ -111,7 +111,7 @@ double MessageArrival(const SensorMessage& message) {
   return cloud->t_start_s + static_cast<double>(last_s);
 }
 
-int MessageRank(const SensorMessage& message) { return static_cast<int>(message.index()); }
+int MessageRank(const feed::SensorMessage& message) { return static_cast<int>(message.index()); }
 
 // ---- DatasetWriter ----
 
@@ -162,7 +162,7 @@ void WriteMidRun(const Write& write) {
 
 }  // namespace
 
-void DatasetWriter::Write(const SensorMessage& message) {
+void DatasetWriter::Write(const feed::SensorMessage& message) {
   WriteMidRun([&] { impl_->backend->Write(message); });
   ++impl_->num_messages;
 }
@@ -229,8 +229,8 @@ ReadReport ReadDataset(const std::string& path,
 SensorLog ReadSensorLog(const std::string& path, const ReadOptions& options, ReadReport* report) {
   SensorLog log;
   ReadReport r = ReadDataset(
-      path, options, [&log](const SensorMessage& m) { log.messages.push_back(m); }, &log.metadata,
-      &log.truth);
+      path, options, [&log](const feed::SensorMessage& m) { log.messages.push_back(m); },
+      &log.metadata, &log.truth);
   if (report != nullptr) *report = std::move(r);
   return log;
 }
@@ -333,4 +333,4 @@ void CheckExtrinsics(const fusion::Extrinsics& e, const std::string& where) {
 }
 
 }  // namespace internal
-}  // namespace harness
+}  // namespace datasets

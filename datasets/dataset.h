@@ -19,7 +19,7 @@
 //                        the simulator's stamps k / rate are not). The reader uses a stamp
 //                        only where it rounds to the message's header stamp, so a bag edited
 //                        by other tools falls back to the header stamps.
-// ROS 2 MCAP (harness/dataset_mcap.cc): the same topics and frames as the bag, the ROS 2 types
+// ROS 2 MCAP (datasets/dataset_mcap.cc): the same topics and frames as the bag, the ROS 2 types
 // (sensor_msgs/msg/PointCloud2, ...) with ros2msg schemas and CDR messages, in indexed chunks
 // (optionally LZ4 or Zstandard) with a summary; log time = the bag's record time; a NavSatFix's
 // satellites in the Message record's sequence (ROS 2 headers have no seq); a Metadata record
@@ -68,10 +68,7 @@
 #include "fusion/types.h"
 #include "reports/tum_io.h"
 
-namespace harness {
-
-// One message of the stream the fusion core is fed (the simulator's and the feeder's type too).
-using SensorMessage = feed::SensorMessage;
+namespace datasets {
 
 // Bad or unusable dataset input is a glio::InputError (common/input_error.h) naming the file and
 // what was expected: exit code 2, except a failure of DatasetWriter::Write/WriteTruth/Close (an
@@ -116,7 +113,7 @@ struct DatasetMetadata {
 // A whole recording in memory (tests, short stretches). Long recordings stream instead.
 struct SensorLog {
   DatasetMetadata metadata;
-  std::vector<SensorMessage> messages;  // in feeding order
+  std::vector<feed::SensorMessage> messages;  // in feeding order
   std::vector<fusion::StampedPose> truth;
 };
 
@@ -124,11 +121,11 @@ struct SensorLog {
 // QuantizeStamp(t) bit for bit.
 double QuantizeStamp(double t_s);
 // Stamp of a message (IMU/GNSS t_s, sweep t_start_s).
-double MessageStamp(const SensorMessage& message);
+double MessageStamp(const feed::SensorMessage& message);
 // Time a driver publishes the message: the stamp for IMU/GNSS, the last point's time for a sweep.
-double MessageArrival(const SensorMessage& message);
+double MessageArrival(const feed::SensorMessage& message);
 // Tie-break rank at equal arrival: IMU 0 < GNSS 1 < sweep 2.
-int MessageRank(const SensorMessage& message);
+int MessageRank(const feed::SensorMessage& message);
 
 struct WriteOptions {
   DatasetFormat format = DatasetFormat::kBag;
@@ -148,7 +145,7 @@ class DatasetWriter {
   DatasetWriter(const DatasetWriter&) = delete;
   DatasetWriter& operator=(const DatasetWriter&) = delete;
 
-  void Write(const SensorMessage& message);
+  void Write(const feed::SensorMessage& message);
   void WriteTruth(const fusion::StampedPose& pose);
   // Flushes and closes; called by the destructor if not called before.
   void Close();
@@ -197,7 +194,7 @@ struct ReadReport {
   std::vector<std::string> warnings;  // one line per kind of repair, with its count
 };
 
-using MessageSink = std::function<void(const SensorMessage&)>;
+using MessageSink = std::function<void(const feed::SensorMessage&)>;
 
 // Reads a bag file, an MCAP file (by its magic bytes or a .mcap name) or a KITTI-style folder (a
 // directory) and calls
@@ -223,4 +220,4 @@ SensorLog ReadSensorLog(const std::string& path,
                         const ReadOptions& options,
                         ReadReport* report = nullptr);
 
-}  // namespace harness
+}  // namespace datasets

@@ -1,5 +1,5 @@
-// ROS1 bag writer (librosbag_storage, no roscore): the writing of harness/dataset_ros_write.h
-// into a rosbag::Bag. Layout: harness/dataset.h.
+// ROS1 bag writer (librosbag_storage, no roscore): the writing of datasets/dataset_ros_write.h
+// into a rosbag::Bag. Layout: datasets/dataset.h.
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 
@@ -8,7 +8,7 @@
 
 #include "datasets/dataset_ros_write.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 class BagOutput {
@@ -75,4 +75,4 @@ std::unique_ptr<FormatWriter> OpenBagWriter(const std::string& path,
   return std::make_unique<RosWriter<BagOutput>>(path, metadata, path, options);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

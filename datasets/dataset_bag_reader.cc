@@ -1,4 +1,4 @@
-// ROS1 bag reader: rosbag_storage underneath, the reading of harness/dataset_ros_read.h on top
+// ROS1 bag reader: rosbag_storage underneath, the reading of datasets/dataset_ros_read.h on top
 // (topics by type, the drivers' point layouts, repairs counted, record-time order).
 #include <fmt/format.h>
 #include <rosbag/bag.h>
@@ -10,7 +10,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_ros_read.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 // A bag as the Source of ReadRosRecording.
@@ -76,4 +76,4 @@ ReadReport ReadBag(const std::string& path,
   return report;
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

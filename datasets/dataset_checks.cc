@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace harness {
+namespace datasets {
 
 std::string ImpossibleImu(const fusion::ImuSample& s) {
   if (!std::isfinite(s.t_s)) return "stamp: not finite";
@@ -68,4 +68,4 @@ std::string ImpossibleLidarRate(double rate_hz) {
   return "";
 }
 
-}  // namespace harness
+}  // namespace datasets

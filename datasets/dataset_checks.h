@@ -10,7 +10,7 @@
 
 #include "fusion/types.h"
 
-namespace harness {
+namespace datasets {
 
 // Bounds far beyond every IMU of the kind (not its range: a saturating sample within the range
 // is real data). Source: the largest full-scale ranges of MEMS IMUs on field robots, +-16 g
@@ -44,4 +44,4 @@ std::string ImpossiblePose(const Eigen::Isometry3d& T);
 // "" when the LiDAR rate is usable (finite, in (0, 100] Hz), else why.
 std::string ImpossibleLidarRate(double rate_hz);
 
-}  // namespace harness
+}  // namespace datasets

@@ -1,4 +1,4 @@
-// Backends of harness/dataset.h: one writer/reader per format. Not part of the public API.
+// Backends of datasets/dataset.h: one writer/reader per format. Not part of the public API.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +9,7 @@
 #include "datasets/dataset.h"
 #include "reports/tum_io.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 // A dataset without usable extrinsics: take the preset's (options) or Table 1's, say which in
 // the report and warn, naming what was missing (e.g. "no calib.yaml extrinsics").
@@ -21,7 +21,7 @@ void UseFallbackExtrinsics(const ReadOptions& options,
 class FormatWriter {
  public:
   virtual ~FormatWriter() = default;
-  virtual void Write(const SensorMessage& message) = 0;
+  virtual void Write(const feed::SensorMessage& message) = 0;
   virtual void WriteTruth(const fusion::StampedPose& pose) = 0;
   virtual void Close() = 0;
 };
@@ -117,4 +117,4 @@ ReadReport ReadInPhases(Format& format,
   return report;
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -11,7 +11,7 @@
 //   imu.csv                    t_s,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps (IMU frame)
 //   gnss.csv                   t_s,lat_deg,lon_deg,alt_m,status,num_sats,cov_ee,...,cov_uu (9,
 //                              ENU row major, m^2); status 0 none, 1 single, 2 float, 3 fixed
-//   calib.yaml                 harness/dataset.h metadata (extrinsics as exact 3x4 matrices)
+//   calib.yaml                 datasets/dataset.h metadata (extrinsics as exact 3x4 matrices)
 //   feed_order.csv             scan,imu_before,gnss_before: how many IMU and GNSS lines were
 //                              published before each scan (the order the core was fed)
 // Stamps are written as the shortest decimal that reads back as the same double (so a replay
@@ -28,7 +28,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_kitti_files.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -71,7 +71,7 @@ class KittiWriter : public FormatWriter {
     calib << MetadataToYaml(metadata_);
   }
 
-  void Write(const SensorMessage& message) override {
+  void Write(const feed::SensorMessage& message) override {
     if (const auto* imu = std::get_if<fusion::ImuSample>(&message)) {
       imu_ << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
                           StampText(imu->t_s), imu->accel_mps2.x(), imu->accel_mps2.y(),
@@ -167,4 +167,4 @@ std::unique_ptr<FormatWriter> OpenKittiWriter(const std::string& path,
   return std::make_unique<KittiWriter>(path, metadata);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

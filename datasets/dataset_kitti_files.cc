@@ -10,7 +10,7 @@
 
 #include "common/input_error.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -180,4 +180,4 @@ fusion::PointCloud LoadScan(const fs::path& root,
 
 std::string ScanName(std::size_t index) { return fmt::format("{:06d}.bin", index); }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -11,7 +11,7 @@
 
 #include "fusion/types.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 // velodyne/NNNNNN.bin and velodyne_times/NNNNNN.bin of scan `index`.
 std::string ScanName(std::size_t index);
@@ -45,4 +45,4 @@ fusion::PointCloud LoadScan(const std::filesystem::path& root,
                             double stamp_s,
                             bool* has_time);
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -20,7 +20,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_kitti_files.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -341,4 +341,4 @@ ReadReport ReadKitti(const std::string& path,
   return ReadInPhases(folder, DatasetFormat::kKitti, options, sink, metadata, truth);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

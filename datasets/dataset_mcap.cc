@@ -1,8 +1,8 @@
-// ROS 2 MCAP datasets: the ROS recording writer and reader (harness/dataset_ros_write.h,
-// harness/dataset_ros_read.h) over the MCAP file of harness/dataset_mcap_file.h, with messages
-// in CDR under ros2msg schemas (harness/dataset_mcap_cdr.h).
+// ROS 2 MCAP datasets: the ROS recording writer and reader (datasets/dataset_ros_write.h,
+// datasets/dataset_ros_read.h) over the MCAP file of datasets/dataset_mcap_file.h, with messages
+// in CDR under ros2msg schemas (datasets/dataset_mcap_cdr.h).
 //
-// Besides the layout of harness/dataset.h: the MCAP Message record's `sequence` of a NavSatFix
+// Besides the layout of datasets/dataset.h: the MCAP Message record's `sequence` of a NavSatFix
 // carries the satellites used (ROS 2 headers have no seq; other recorders put a counter there,
 // which the reader caps as it does for bags); a Metadata record "glio" holds the metadata YAML.
 #include <fcntl.h>
@@ -19,7 +19,7 @@
 #include "datasets/dataset_ros_read.h"
 #include "datasets/dataset_ros_write.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
@@ -218,4 +218,4 @@ ReadReport ReadMcap(const std::string& path,
   }
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -16,7 +16,7 @@
 
 #include "datasets/dataset.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 namespace {
 
 class CdrWriter {
@@ -283,4 +283,4 @@ GLIO_CDR_TYPE(std_msgs::String)
 GLIO_CDR_TYPE(std_msgs::Float64MultiArray)
 #undef GLIO_CDR_TYPE
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 
 // Appends the encapsulation header and the message. Defined for sensor_msgs::PointCloud2, Imu,
 // NavSatFix, nav_msgs::Odometry, geometry_msgs::PoseStamped, tf2_msgs::TFMessage,
@@ -36,4 +36,4 @@ std::string RosTypeName(const std::string& ros2_type);
 // line of 80 '=' and "MSG: pkg/Type". Empty for a type not listed at EncodeCdr.
 std::string Ros2MsgSchema(const std::string& type);
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

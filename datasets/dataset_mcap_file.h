@@ -20,7 +20,7 @@
 
 #include "datasets/dataset_mcap_records.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 
 struct Schema {
   std::uint16_t id = 0;
@@ -155,4 +155,4 @@ class FileReader {
   bool have_counts_ = false;
 };
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

@@ -11,7 +11,7 @@
 #include "datasets/dataset.h"
 #include "datasets/dataset_mcap_file.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 namespace {
 
 // A chunk may not claim more than this after decompression (a corrupt size must not allocate
@@ -335,4 +335,4 @@ void FileReader::ForEachMessage(const std::vector<std::uint16_t>& channel_ids,
   }
 }
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

@@ -1,4 +1,4 @@
-// MCAP writer: chunked, indexed, with a summary section (layout: harness/dataset_mcap_file.h).
+// MCAP writer: chunked, indexed, with a summary section (layout: datasets/dataset_mcap_file.h).
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -7,7 +7,7 @@
 #include "datasets/dataset.h"
 #include "datasets/dataset_mcap_file.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 namespace {
 
 // Schema and Channel records, written into the chunk that first uses them and into the summary.
@@ -274,4 +274,4 @@ void FileWriter::WriteSummary() {
   Out(s, nullptr);
 }
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

@@ -10,7 +10,7 @@
 
 #include "datasets/dataset.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 namespace {
 
 using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
@@ -282,4 +282,4 @@ std::map<std::uint16_t, std::uint64_t> ByteReader::U16U64Map() {
   return map;
 }
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

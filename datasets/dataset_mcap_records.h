@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 
 inline constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 inline constexpr std::size_t kRecordHeaderSize = 9;  // opcode + content length
@@ -119,4 +119,4 @@ class ByteReader {
   std::uint8_t opcode_;
 };
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

@@ -7,7 +7,7 @@
 
 #include "datasets/dataset_mcap_cdr.h"
 
-namespace harness::internal::mcap {
+namespace datasets::internal::mcap {
 namespace {
 
 struct Definition {
@@ -129,4 +129,4 @@ std::string Ros2MsgSchema(const std::string& type) {
   return text;
 }
 
-}  // namespace harness::internal::mcap
+}  // namespace datasets::internal::mcap

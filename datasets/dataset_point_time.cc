@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-namespace harness {
+namespace datasets {
 namespace {
 
 // sensor_msgs/PointField datatypes.
@@ -95,4 +95,4 @@ std::vector<float> AzimuthPointTimes(const std::vector<Eigen::Vector3f>& points_
   return offsets;
 }
 
-}  // namespace harness
+}  // namespace datasets

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace harness {
+namespace datasets {
 
 // Field names accepted as per-point time, in order of preference.
 inline constexpr const char* kPointTimeFieldNames[] = {"time", "t", "timestamp", "time_offset",
@@ -49,4 +49,4 @@ inline double PointTimeOffsetS(const PointTimeConvention& c, double value, doubl
 std::vector<float> AzimuthPointTimes(const std::vector<Eigen::Vector3f>& points_lidar,
                                      double period_s);
 
-}  // namespace harness
+}  // namespace datasets

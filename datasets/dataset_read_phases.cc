@@ -11,7 +11,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_point_time.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 bool SanitizeCloud(fusion::PointCloud* cloud, bool has_time, double period_s, ReadReport* report) {
   // Drop non-finite points, keeping the arrays in step.
@@ -116,4 +116,4 @@ void UseFallbackExtrinsics(const ReadOptions& options,
   report->warnings.push_back(missing + ": using " + report->extrinsics_source);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -1,5 +1,5 @@
 // PointCloud2 -> the fusion core's PointCloud for the ROS1 bag and ROS 2 MCAP readers: the
-// drivers' field layouts and per-point time conventions (harness/dataset_point_time.h).
+// drivers' field layouts and per-point time conventions (datasets/dataset_point_time.h).
 #include <fmt/format.h>
 #include <sensor_msgs/PointField.h>
 
@@ -11,7 +11,7 @@
 #include "datasets/dataset_point_time.h"
 #include "datasets/dataset_ros_decode.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 double ReadValue(const std::uint8_t* p, std::uint8_t datatype) {
@@ -183,4 +183,4 @@ bool CloudFromRos(const sensor_msgs::PointCloud2& msg,
   return true;
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -14,7 +14,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_point_time.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 double FromRosTime(const ros::Time& t) {
   return static_cast<double>(t.sec) + static_cast<double>(t.nsec) * 1e-9;
@@ -227,4 +227,4 @@ void TruthFromRos(const geometry_msgs::Pose& p, double t_s, reports::Trajectory*
   truth->Push(t_s, Eigen::Vector3d(p.position.x, p.position.y, p.position.z), q);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

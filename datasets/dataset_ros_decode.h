@@ -1,6 +1,6 @@
 // Decoding of the ROS sensor messages shared by the ROS1 bag and ROS 2 MCAP readers: topic choice
 // by type, /tf_static extrinsics, PointCloud2 point layouts, exact stamps, and the conversion of
-// each message into the fusion core's types with the repairs of harness/dataset.h (counted in the
+// each message into the fusion core's types with the repairs of datasets/dataset.h (counted in the
 // ReadReport). Messages are the ROS message structs (the MCAP reader decodes CDR into them).
 #pragma once
 
@@ -19,7 +19,7 @@
 #include "datasets/dataset.h"
 #include "reports/tum_io.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 // ROS message type names as the readers compare them (ROS 2's "pkg/msg/Type" is read as
 // "pkg/Type").
@@ -49,7 +49,7 @@ struct TopicInfo {
   std::size_t count = 0;
 };
 
-// Chooses the LiDAR, IMU, GNSS and truth topics by type (harness/dataset.h, ReadOptions) into
+// Chooses the LiDAR, IMU, GNSS and truth topics by type (datasets/dataset.h, ReadOptions) into
 // `report` and `metadata->topics`; throws glio::InputError when there is no LiDAR topic.
 void ChooseTopics(const std::map<std::string, TopicInfo>& topics,
                   const ReadOptions& options,
@@ -92,4 +92,4 @@ bool CloudFromRos(const sensor_msgs::PointCloud2& msg,
 // Appends a finite truth pose (the stored quaternion, normalised by Trajectory::Push).
 void TruthFromRos(const geometry_msgs::Pose& pose, double t_s, reports::Trajectory* truth);
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

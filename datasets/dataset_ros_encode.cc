@@ -7,7 +7,7 @@
 
 #include "datasets/dataset_ros_write.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 namespace {
 
 ros::Time ToRosTime(double t_s) { return RosTimeFromNs(StampToNs(t_s)); }
@@ -209,4 +209,4 @@ std_msgs::Float64MultiArray ExactStampsToRos(const std::string& topic,
   return msg;
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

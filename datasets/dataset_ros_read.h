@@ -1,7 +1,7 @@
 // The reading of a ROS recording, the same for a ROS1 bag and a ROS 2 MCAP file: topics found by
 // type, metadata and extrinsics (/glio/metadata, else /tf_static, else the fallback), exact
 // stamps, then one pass over the sensor and truth topics in time order, with the repairs of
-// harness/dataset.h counted in the ReadReport.
+// datasets/dataset.h counted in the ReadReport.
 //
 // `Source` is the container: it lists its topics (`std::map<std::string, TopicInfo> Topics()`,
 // types named "pkg/Type") and visits the messages of some topics in time order
@@ -24,7 +24,7 @@
 #include "datasets/dataset_internal.h"
 #include "datasets/dataset_ros_decode.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 // Metadata: exact extrinsics from /glio/metadata, else /tf_static (false: neither); frame ids as
 // the sensor messages carry them.
@@ -186,4 +186,4 @@ ReadReport ReadRosRecording(Source& source,
   return ReadInPhases(recording, format, options, sink, metadata, truth);
 }
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -1,5 +1,5 @@
 // The writing of a ROS recording, the same for a ROS1 bag and a ROS 2 MCAP file (layout:
-// harness/dataset.h): the fusion core's messages as ROS message structs, /tf_static and
+// datasets/dataset.h): the fusion core's messages as ROS message structs, /tf_static and
 // /glio/metadata before the first message, /glio/exact_stamps at close, and record ("log") times
 // that are the publish times made strictly increasing in write order.
 //
@@ -23,7 +23,7 @@
 
 #include "datasets/dataset_internal.h"
 
-namespace harness::internal {
+namespace datasets::internal {
 
 ros::Time RosTimeFromNs(std::int64_t ns);  // clamped at 0
 sensor_msgs::Imu ImuToRos(const fusion::ImuSample& imu, const DatasetMetadata& metadata);
@@ -52,7 +52,7 @@ class RosWriter : public FormatWriter {
     }
   }
 
-  void Write(const SensorMessage& message) override {
+  void Write(const feed::SensorMessage& message) override {
     // Record time: the publish time, strictly increasing in write order (see dataset.h).
     std::int64_t record_ns = std::max(last_record_ns_ + 1, StampToNs(MessageArrival(message)));
     WriteStatic(record_ns);
@@ -128,4 +128,4 @@ class RosWriter : public FormatWriter {
   bool wrote_static_ = false;
 };
 
-}  // namespace harness::internal
+}  // namespace datasets::internal

@@ -37,7 +37,7 @@ void Feeder::Call(Slot* slot, double t_s, const Fn& add) {
 // The fix as the run saw it, with the core's health decision (a GLIO core in a mode that uses
 // GNSS: AddGnss's decision on this fix).
 void Feeder::RecordEpoch(Slot* slot, const fusion::GnssFix& fix) {
-  harness::GnssEpochRecord epoch;
+  metrics::GnssEpochRecord epoch;
   epoch.t_s = fix.t_s;
   epoch.status = fix.status;
   epoch.clear_sats = fix.num_sats;

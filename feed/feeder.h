@@ -26,7 +26,7 @@ using FaultObserver = std::function<void(
 // One estimator the feeder serves and where it records what it saw.
 struct FeedTarget {
   Estimator* estimator = nullptr;
-  std::vector<harness::GnssEpochRecord>* gnss = nullptr;  // every fix offered, in order
+  std::vector<metrics::GnssEpochRecord>* gnss = nullptr;  // every fix offered, in order
   double* fusion_wall_s = nullptr;                        // wall time inside the estimator
   // Set for a GLIO core whose counters are tallied (injected faults); empty: counters unread.
   FaultObserver observe_faults;

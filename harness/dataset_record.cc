@@ -9,8 +9,8 @@
 
 namespace harness {
 
-DatasetMetadata RecordMetadata(const Scenario& scenario, CloudLayout layout) {
-  DatasetMetadata metadata;
+datasets::DatasetMetadata RecordMetadata(const Scenario& scenario, datasets::CloudLayout layout) {
+  datasets::DatasetMetadata metadata;
   metadata.cloud_layout = layout;
   metadata.lidar_model = scenario.lidar.preset;
   metadata.lidar_rate_hz = scenario.lidar.rate_hz;
@@ -21,7 +21,7 @@ DatasetMetadata RecordMetadata(const Scenario& scenario, CloudLayout layout) {
 
 RecordSummary RecordScenario(
     const Scenario& scenario,
-    DatasetWriter* writer,
+    datasets::DatasetWriter* writer,
     const std::function<void(double sim_t_s, std::size_t scans)>& on_progress) {
   // The world and simulator exactly as RunLoop builds them.
   Simulation simulation = MakeSimulation(scenario);

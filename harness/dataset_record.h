@@ -13,7 +13,7 @@ namespace harness {
 
 // Metadata of a recording of `scenario`: its LiDAR model and rate, the simulator's extrinsics,
 // source "<name> seed <seed>".
-DatasetMetadata RecordMetadata(const Scenario& scenario, CloudLayout layout);
+datasets::DatasetMetadata RecordMetadata(const Scenario& scenario, datasets::CloudLayout layout);
 
 struct RecordSummary {
   std::size_t messages = 0;  // IMU, GNSS and scans
@@ -30,7 +30,7 @@ struct RecordSummary {
 // Throws glio::InputError when writing fails.
 RecordSummary RecordScenario(
     const Scenario& scenario,
-    DatasetWriter* writer,
+    datasets::DatasetWriter* writer,
     const std::function<void(double sim_t_s, std::size_t scans)>& on_progress);
 
 }  // namespace harness

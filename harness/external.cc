@@ -33,12 +33,13 @@ std::string Replace(std::string text, const std::string& key, const std::string&
 }
 
 void RecordDataset(const Scenario& scenario, const std::string& path, const std::string& format) {
-  WriteOptions options;
-  if (!ParseDatasetFormat(format, &options.format)) {
+  datasets::WriteOptions options;
+  if (!datasets::ParseDatasetFormat(format, &options.format)) {
     throw glio::InputError("--external-format: expected kitti or bag, got '" + format + "'");
   }
-  const DatasetMetadata metadata = RecordMetadata(scenario, CloudLayout::kVelodyne);
-  DatasetWriter writer(path, metadata, options);
+  const datasets::DatasetMetadata metadata =
+      RecordMetadata(scenario, datasets::CloudLayout::kVelodyne);
+  datasets::DatasetWriter writer(path, metadata, options);
   RecordScenario(scenario, &writer, {});
 }
 
@@ -99,7 +100,7 @@ ExternalEstimator ParseExternal(const std::string& spec) {
   }
   e.name = spec.substr(0, eq);
   e.command = spec.substr(eq + 1);
-  if (!IsValidModeName(e.name)) {
+  if (!metrics::IsValidModeName(e.name)) {
     throw glio::InputError("--external " + spec +
                            ": the name must be 1-64 letters, digits, _ or -");
   }

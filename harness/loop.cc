@@ -125,7 +125,7 @@ void FinishCore(const reports::Trajectory& truth, Core* c) {
   if (c->tally) c->run.faults_detected = c->tally->detected();
   const std::vector<fusion::StampedPose> poses = c->estimator->Poses();
   c->run.estimate_world = ToTrajectory(poses, Eigen::Isometry3d::Identity());
-  c->run.T_orchard_world = AnchorToTruth(truth, c->run.estimate_world);
+  c->run.T_orchard_world = metrics::AnchorToTruth(truth, c->run.estimate_world);
   c->run.estimate_orchard = ToTrajectory(poses, c->run.T_orchard_world);
 }
 

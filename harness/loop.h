@@ -38,9 +38,9 @@ struct ModeRun {
   std::vector<fusion::ScanRecord> records;
   fusion::FaultCounters faults;
   fusion::GnssCounters gnss_counts;
-  std::vector<GnssEpochRecord> gnss;  // every epoch, with this mode's health decision
-  std::vector<double> scan_ms;        // feed::ScanTimesMs(records)
-  std::vector<int> faults_detected;   // per injected fault: the core's counts in its window
+  std::vector<metrics::GnssEpochRecord> gnss;  // every epoch, with this mode's health decision
+  std::vector<double> scan_ms;                 // feed::ScanTimesMs(records)
+  std::vector<int> faults_detected;  // per injected fault: the core's counts in its window
   double fusion_wall_s = 0.0;
   // The GLIO core's mode; empty for an in-process estimator of the user.
   std::optional<fusion::Mode> core_mode;

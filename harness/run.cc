@@ -26,11 +26,11 @@ namespace {
 // The metrics of one mode of the loop; a built-in core's counters and fault scores too. An
 // in-process estimator that cannot be scored (fewer than 3 poses near the truth in time) is a
 // failed mode with the reason, not a failed run.
-RunMetrics ScoreModeRun(const LoopResult& loop,
-                        const ModeRun& run,
-                        const std::vector<OutageInterval>& scheduled,
-                        std::vector<std::string>* failed_checks) {
-  RunInputs inputs;
+metrics::RunMetrics ScoreModeRun(const LoopResult& loop,
+                                 const ModeRun& run,
+                                 const std::vector<metrics::OutageInterval>& scheduled,
+                                 std::vector<std::string>* failed_checks) {
+  metrics::RunInputs inputs;
   inputs.mode = run.mode;
   inputs.truth = &loop.truth;
   inputs.estimate = &run.estimate_orchard;
@@ -42,15 +42,15 @@ RunMetrics ScoreModeRun(const LoopResult& loop,
   inputs.sim_s = loop.sim_s;
   if (!run.core_mode) {
     try {
-      return ComputeRunMetrics(inputs, MetricsOptions{});
+      return metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
     } catch (const glio::InputError& e) {
-      RunMetrics failed;
+      metrics::RunMetrics failed;
       failed.report.failure = e.what();
       failed.report.passed = false;
       return failed;
     }
   }
-  RunMetrics m = ComputeRunMetrics(inputs, MetricsOptions{});
+  metrics::RunMetrics m = metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
   feed::FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
   // Injected faults beside what the core counted, with error and recovery per fault.
   AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, *run.core_mode,
@@ -168,10 +168,10 @@ std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* ou
   report.scenario = scenario.name;
   report.seed = scenario.seed;
   report.git = reports::GitCommit();
-  const std::vector<OutageInterval> scheduled = ScheduledOutages(scenario);
+  const std::vector<metrics::OutageInterval> scheduled = ScheduledOutages(scenario);
   std::vector<reports::ErrorRow> all_errors;
   for (const ModeRun& run : loop.modes) {
-    RunMetrics m = ScoreModeRun(loop, run, scheduled, &outcome.failed_checks);
+    metrics::RunMetrics m = ScoreModeRun(loop, run, scheduled, &outcome.failed_checks);
     all_errors.insert(all_errors.end(), std::make_move_iterator(m.errors.begin()),
                       std::make_move_iterator(m.errors.end()));
     report.runs.emplace_back(run.mode, std::move(m.report));

@@ -24,18 +24,18 @@ fusion::GnssStatus StatusOf(const std::string& state) {
 }
 
 // Scores one estimate against the folder's truth; throws glio::InputError when it cannot be.
-RunMetrics ScoreOne(const reports::RunFolder& folder,
-                    const FolderContext& context,
-                    const std::string& name,
-                    const reports::Trajectory& anchored) {
-  RunInputs inputs;
+metrics::RunMetrics ScoreOne(const reports::RunFolder& folder,
+                             const FolderContext& context,
+                             const std::string& name,
+                             const reports::Trajectory& anchored) {
+  metrics::RunInputs inputs;
   inputs.mode = name;
   inputs.truth = &folder.truth;
   inputs.estimate = &anchored;
   inputs.lanes = context.world ? &context.world->lanes : nullptr;
   inputs.gnss = context.gnss;
   inputs.scheduled_outages = context.scheduled;
-  return ComputeRunMetrics(inputs, MetricsOptions{});
+  return metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
 }
 
 // Replaces the mode's report and error rows, or appends them.
@@ -72,11 +72,11 @@ void PutEstimate(const std::string& name,
 
 }  // namespace
 
-std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario) {
-  std::vector<OutageInterval> out;
+std::vector<metrics::OutageInterval> ScheduledOutages(const Scenario& scenario) {
+  std::vector<metrics::OutageInterval> out;
   for (const sim::GnssOutage& o : scenario.gnss.outages) {
     if (o.duration_s < 0.0) continue;  // 0 s: scored as the same window with no outage
-    out.push_back(OutageInterval{o.start_s, o.start_s + o.duration_s, "scheduled"});
+    out.push_back(metrics::OutageInterval{o.start_s, o.start_s + o.duration_s, "scheduled"});
   }
   return out;
 }
@@ -90,7 +90,7 @@ FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder
     c.scheduled = ScheduledOutages(*c.scenario);
   }
   for (const reports::GnssPoint& g : folder.gnss) {
-    GnssEpochRecord e;
+    metrics::GnssEpochRecord e;
     e.t_s = g.t_s;
     e.status = StatusOf(g.state);
     c.gnss.push_back(e);
@@ -107,9 +107,9 @@ std::vector<std::pair<std::string, std::string>> AddEstimatesToRunFolder(
     std::string failure = x.failure.value_or("");
     if (failure.empty() && x.trajectory.empty()) failure = "the estimate has no poses";
     if (failure.empty()) {
-      const reports::Trajectory anchored = AnchorOnTruth(folder.truth, x.trajectory);
+      const reports::Trajectory anchored = metrics::AnchorOnTruth(folder.truth, x.trajectory);
       try {
-        const RunMetrics m = ScoreOne(folder, context, x.name, anchored);
+        const metrics::RunMetrics m = ScoreOne(folder, context, x.name, anchored);
         PutMode(x.name, m.report, m.errors, &folder);
         PutEstimate(x.name, anchored, &folder);
         continue;

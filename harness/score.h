@@ -26,10 +26,11 @@ struct ExtraEstimate {
 
 // What the folder's files give the metrics: the scenario (outages, lanes) and GNSS epochs.
 struct FolderContext {
-  std::optional<Scenario> scenario;       // from scenario.yaml, when present
-  std::optional<worlds::World> world;     // regenerated from it (lanes, map underlay)
-  std::vector<GnssEpochRecord> gnss;      // from gnss_fixes.csv, no health decisions
-  std::vector<OutageInterval> scheduled;  // the scenario's gnss.outages (0 s ones included)
+  std::optional<Scenario> scenario;            // from scenario.yaml, when present
+  std::optional<worlds::World> world;          // regenerated from it (lanes, map underlay)
+  std::vector<metrics::GnssEpochRecord> gnss;  // from gnss_fixes.csv, no health decisions
+  std::vector<metrics::OutageInterval>
+      scheduled;  // the scenario's gnss.outages (0 s ones included)
 };
 
 // Reads scenario.yaml and gnss_fixes.csv of a run folder already read into `folder`.
@@ -37,7 +38,7 @@ struct FolderContext {
 FolderContext ReadFolderContext(const std::string& dir, const reports::RunFolder& folder);
 
 // The scenario's scheduled outages as scored intervals (a 0 s one included: cause "none").
-std::vector<OutageInterval> ScheduledOutages(const Scenario& scenario);
+std::vector<metrics::OutageInterval> ScheduledOutages(const Scenario& scenario);
 
 // Adds (or replaces, by name) the estimates in the run folder `dir`: report.json, the est files,
 // errors.csv, trajectory.png, errors.png and index.html. Returns the names of the estimates that

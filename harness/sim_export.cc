@@ -15,12 +15,13 @@ bool WriteSimOnly(const Scenario& scenario,
                   std::string* error) {
   const auto wall_start = std::chrono::steady_clock::now();
   *summary = SimExportSummary{};
-  WriteOptions options;
-  options.format = DatasetFormat::kKitti;
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kKitti;
   RecordSummary recorded;
   try {
-    DatasetWriter writer(out_dir.empty() ? "." : out_dir,
-                         RecordMetadata(scenario, CloudLayout::kVelodyne), options);
+    datasets::DatasetWriter writer(out_dir.empty() ? "." : out_dir,
+                                   RecordMetadata(scenario, datasets::CloudLayout::kVelodyne),
+                                   options);
     recorded = RecordScenario(scenario, &writer, [&](double t_s, std::size_t) {
       if (progress) progress(t_s, scenario.duration_s);
     });

@@ -42,14 +42,14 @@ std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::Swee
       g.recovery_scored = r->recovery_scored;
       if (r->recovery_scored && r->recovery_s) recovery.push_back(*r->recovery_s);
     }
-    g.ate_median_m = Quantile(ate, 0.5);
-    g.ate_p10_m = Quantile(ate, 0.1);
-    g.ate_p90_m = Quantile(ate, 0.9);
-    g.outage_median_m = Quantile(outage, 0.5);
-    g.outage_p10_m = Quantile(outage, 0.1);
-    g.outage_p90_m = Quantile(outage, 0.9);
+    g.ate_median_m = metrics::Quantile(ate, 0.5);
+    g.ate_p10_m = metrics::Quantile(ate, 0.1);
+    g.ate_p90_m = metrics::Quantile(ate, 0.9);
+    g.outage_median_m = metrics::Quantile(outage, 0.5);
+    g.outage_p10_m = metrics::Quantile(outage, 0.1);
+    g.outage_p90_m = metrics::Quantile(outage, 0.9);
     g.recovered = static_cast<int>(recovery.size());
-    if (!recovery.empty()) g.recovery_median_s = Quantile(recovery, 0.5);
+    if (!recovery.empty()) g.recovery_median_s = metrics::Quantile(recovery, 0.5);
   }
   return grid;
 }

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace harness {
+namespace metrics {
 
 TrajectoryMetrics EvaluateTrajectories(const Trajectory& gt,
                                        const Trajectory& est,
@@ -133,4 +133,4 @@ RunMetrics ComputeRunMetrics(const RunInputs& inputs, const MetricsOptions& mode
   return out;
 }
 
-}  // namespace harness
+}  // namespace metrics

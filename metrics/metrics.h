@@ -23,7 +23,7 @@
 #include "reports/report_json.h"
 #include "worlds/world.h"
 
-namespace harness {
+namespace metrics {
 
 struct MetricsOptions {
   AlignMode align = AlignMode::kSe3;  // evo_ape/evo_rpe -a (se3), -as (sim3), posyaw, none
@@ -86,4 +86,4 @@ std::vector<reports::RpeSegment> ComputeRpeSegments(const Trajectory& gt, const 
 // The alignment block of a report from the measured condition.
 reports::AlignmentBlock ToAlignmentBlock(const AlignmentCondition& c);
 
-}  // namespace harness
+}  // namespace metrics

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace harness {
+namespace metrics {
 
 namespace {
 
@@ -179,4 +179,4 @@ Trajectory AlignTrajectory(const Trajectory& gt,
   return mode == AlignMode::kNone ? est : ApplySimilarity(S, est);
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -14,7 +14,7 @@
 #include "common/input_error.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -73,4 +73,4 @@ Trajectory AlignTrajectory(const Trajectory& gt,
                            AlignMode mode,
                            Similarity* similarity = nullptr);
 
-}  // namespace harness
+}  // namespace metrics

@@ -4,7 +4,7 @@
 
 #include "common/pose_interpolation.h"
 
-namespace harness {
+namespace metrics {
 
 Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double t_s) {
   const std::size_t n = trajectory.size();
@@ -43,4 +43,4 @@ reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
   return TransformTrajectory(AnchorToTruth(truth, estimate), estimate);
 }
 
-}  // namespace harness
+}  // namespace metrics

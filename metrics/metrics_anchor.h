@@ -7,7 +7,7 @@
 
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 // The pose of `trajectory` at time t_s (linear/slerp interpolation, clamped at the ends).
 Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double t_s);
@@ -25,4 +25,4 @@ Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
 reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
                                   const reports::Trajectory& estimate);
 
-}  // namespace harness
+}  // namespace metrics

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace harness {
+namespace metrics {
 
 namespace {
 
@@ -69,4 +69,4 @@ Association Associate(const Trajectory& gt, const Trajectory& est, double max_di
   return a;
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -5,7 +5,7 @@
 
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -30,4 +30,4 @@ Association Associate(const Trajectory& gt,
 std::vector<int> NearestStampIndices(const std::vector<double>& walk,
                                      const std::vector<double>& other);
 
-}  // namespace harness
+}  // namespace metrics

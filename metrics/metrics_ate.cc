@@ -7,7 +7,7 @@
 
 using glio::units::kRadToDeg;
 
-namespace harness {
+namespace metrics {
 
 namespace {}  // namespace
 
@@ -40,4 +40,4 @@ reports::AteBlock ComputeAte(const Trajectory& gt, const Trajectory& est_aligned
   return b;
 }
 
-}  // namespace harness
+}  // namespace metrics

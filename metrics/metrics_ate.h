@@ -8,7 +8,7 @@
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -24,4 +24,4 @@ struct AteErrors {
 AteErrors ComputeAteErrors(const Trajectory& gt, const Trajectory& est_aligned);
 reports::AteBlock ComputeAte(const Trajectory& gt, const Trajectory& est_aligned);
 
-}  // namespace harness
+}  // namespace metrics

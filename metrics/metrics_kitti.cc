@@ -8,7 +8,7 @@
 
 using glio::units::kPi;
 
-namespace harness {
+namespace metrics {
 
 namespace {
 constexpr int kStepFrames = 10;
@@ -65,4 +65,4 @@ reports::KittiBlock ComputeKitti(const Trajectory& gt, const Trajectory& est_ali
   return b;
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -8,7 +8,7 @@
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -29,4 +29,4 @@ std::vector<KittiSegment> KittiSegments(const Trajectory& gt, const Trajectory& 
 // segments pooled; null figures when no segment fits.
 reports::KittiBlock ComputeKitti(const Trajectory& gt, const Trajectory& est_aligned);
 
-}  // namespace harness
+}  // namespace metrics

@@ -6,7 +6,7 @@
 
 #include "metrics/metrics_stats.h"
 
-namespace harness {
+namespace metrics {
 
 namespace {
 
@@ -213,4 +213,4 @@ reports::TimingBlock ComputeTiming(const std::vector<double>& scan_ms,
   return t;
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -10,7 +10,7 @@
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -78,4 +78,4 @@ reports::GnssCounts CountGnss(const std::vector<GnssEpochRecord>& epochs);
 // Per-scan time statistics (median, p95, max in ms) and the real-time factor sim_s / wall_s.
 reports::TimingBlock ComputeTiming(const std::vector<double>& scan_ms, double wall_s, double sim_s);
 
-}  // namespace harness
+}  // namespace metrics

@@ -7,7 +7,7 @@
 
 #include "metrics/metrics_stats.h"
 
-namespace harness {
+namespace metrics {
 
 LaneProjection NearestLane(const std::vector<worlds::Lane>& lanes, const Eigen::Vector2d& p_m) {
   LaneProjection best;
@@ -127,4 +127,4 @@ reports::RowSwitchBlock ScoreRowSwitches(const std::vector<RowSample>& samples,
   return block;
 }
 
-}  // namespace harness
+}  // namespace metrics

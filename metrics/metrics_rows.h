@@ -10,7 +10,7 @@
 #include "reports/tum_io.h"
 #include "worlds/world.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -49,4 +49,4 @@ std::vector<RowSample> ClassifyRows(const std::vector<worlds::Lane>& lanes,
 reports::RowSwitchBlock ScoreRowSwitches(const std::vector<RowSample>& samples,
                                          const RowOptions& options);
 
-}  // namespace harness
+}  // namespace metrics

@@ -9,7 +9,7 @@
 
 using glio::units::kPi;
 
-namespace harness {
+namespace metrics {
 
 bool ParseRpeUnit(const std::string& text, RpeUnit* unit) {
   if (text == "f") {
@@ -77,4 +77,4 @@ reports::RpeBlock ComputeRpe(const Trajectory& gt,
   return b;
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -9,7 +9,7 @@
 #include "reports/report_json.h"
 #include "reports/tum_io.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Trajectory;
 
@@ -40,4 +40,4 @@ reports::RpeBlock ComputeRpe(const Trajectory& gt,
                              double delta,
                              RpeUnit unit);
 
-}  // namespace harness
+}  // namespace metrics

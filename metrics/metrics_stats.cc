@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace harness {
+namespace metrics {
 
 Stats ComputeStats(const std::vector<double>& values) {
   Stats s;
@@ -44,4 +44,4 @@ double Quantile(std::vector<double> values, double q) {
   return values[lo] + frac * (values[hi] - values[lo]);
 }
 
-}  // namespace harness
+}  // namespace metrics

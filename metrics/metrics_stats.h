@@ -5,7 +5,7 @@
 
 #include "reports/report_json.h"
 
-namespace harness {
+namespace metrics {
 
 using reports::Stats;
 
@@ -17,4 +17,4 @@ Stats ComputeStats(const std::vector<double>& values);
 // 0 for an empty list.
 double Quantile(std::vector<double> values, double q);
 
-}  // namespace harness
+}  // namespace metrics

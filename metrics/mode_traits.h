@@ -8,7 +8,7 @@
 
 #include "metrics/metrics_align.h"
 
-namespace harness {
+namespace metrics {
 
 struct ModeTraits {
   bool uses_gnss = true;
@@ -40,4 +40,4 @@ inline AlignMode DefaultAlignment(const ModeTraits& traits) {
   return traits.uses_imu ? AlignMode::kPosYaw : AlignMode::kSe3;
 }
 
-}  // namespace harness
+}  // namespace metrics

@@ -88,7 +88,7 @@ bool FindDatasetPreset(const std::string& name, DatasetPreset* preset) {
 ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& config) {
   const Clock::time_point t0 = Clock::now();
   ReplayResult result;
-  harness::ReadOptions read = options.read;
+  datasets::ReadOptions read = options.read;
   if (!options.preset.empty()) {
     DatasetPreset preset{};
     if (!FindDatasetPreset(options.preset, &preset)) {
@@ -114,15 +114,15 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
       estimator = std::make_unique<feed::OdometryEstimator>(config, result.metadata.extrinsics);
       feeder.Add({estimator.get(), &result.gnss, &result.fusion_s, {}});
     }
-    first_t = std::min(first_t, harness::MessageStamp(m));
-    last_t = std::max(last_t, harness::MessageArrival(m));
-    feeder.Feed(m, harness::MessageArrival(m));
+    first_t = std::min(first_t, datasets::MessageStamp(m));
+    last_t = std::max(last_t, datasets::MessageArrival(m));
+    feeder.Feed(m, datasets::MessageArrival(m));
     if (const auto* cloud = std::get_if<fusion::PointCloud>(&m)) {
       result.scan_stamps_s.push_back(cloud->t_start_s);
     }
   };
   result.read =
-      harness::ReadDatasetTrajectory(options.dataset, read, sink, &result.metadata, &result.truth);
+      datasets::ReadDatasetTrajectory(options.dataset, read, sink, &result.metadata, &result.truth);
   if (estimator) {
     estimator->Flush();
     const fusion::Odometry& odometry = *estimator->Core();
@@ -225,7 +225,7 @@ void WriteReplayJson(const std::string& path,
                      const fusion::Config& config,
                      const ReplayResult& result,
                      const ReplayScore& score) {
-  const harness::ReadReport& rr = result.read;
+  const datasets::ReadReport& rr = result.read;
   double sum_ms = 0.0;
   for (double ms : result.scan_ms) sum_ms += ms;
   const double n = static_cast<double>(result.scan_ms.size());
@@ -280,7 +280,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   // Anchor as the loop does: the first estimated pose onto the truth at its time.
   score.anchored = !gt.empty() && !result.estimate_world.empty();
   score.estimate =
-      score.anchored ? harness::AnchorOnTruth(gt, result.estimate_world) : result.estimate_world;
+      score.anchored ? metrics::AnchorOnTruth(gt, result.estimate_world) : result.estimate_world;
 
   reports::RunReport& report = score.report;
   report.scenario = result.metadata.source.empty()
@@ -292,7 +292,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   std::vector<reports::ErrorRow> errors;
   bool scored = false;
   if (score.anchored) {
-    harness::RunInputs inputs;
+    metrics::RunInputs inputs;
     inputs.mode = mode;
     inputs.truth = &gt;
     inputs.estimate = &score.estimate;
@@ -301,7 +301,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
     inputs.wall_s = result.total_s;
     inputs.sim_s = result.data_s;
     try {
-      harness::RunMetrics m = harness::ComputeRunMetrics(inputs, harness::MetricsOptions{});
+      metrics::RunMetrics m = metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
       mode_report = m.report;
       errors = std::move(m.errors);
       scored = true;
@@ -317,8 +317,8 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
     score.warnings.push_back("no metrics: the dataset has no ground truth (give --gt FILE)");
   }
   if (!scored) {
-    mode_report.gnss = harness::CountGnss(result.gnss);
-    mode_report.timing = harness::ComputeTiming(result.scan_ms, result.total_s, result.data_s);
+    mode_report.gnss = metrics::CountGnss(result.gnss);
+    mode_report.timing = metrics::ComputeTiming(result.scan_ms, result.total_s, result.data_s);
   }
   feed::FillCoreCounts(result.faults, result.gnss_counts, result.records, &mode_report);
   report.runs.emplace_back(mode, mode_report);

@@ -42,17 +42,17 @@ bool FindDatasetPreset(const std::string& name, DatasetPreset* preset);
 
 struct ReplayOptions {
   std::string dataset;
-  std::string preset;         // empty: none
-  harness::ReadOptions read;  // topic overrides, progress callback
+  std::string preset;          // empty: none
+  datasets::ReadOptions read;  // topic overrides, progress callback
 };
 
 struct ReplayResult {
-  harness::ReadReport read;
-  harness::DatasetMetadata metadata;
+  datasets::ReadReport read;
+  datasets::DatasetMetadata metadata;
   reports::Trajectory estimate_world;          // the core's scan poses, its world frame W
   reports::Trajectory truth;                   // from the dataset (its frame), empty if it has none
   std::vector<double> scan_stamps_s;           // t_start_s of every scan fed, in order
-  std::vector<harness::GnssEpochRecord> gnss;  // every fix fed, with the core's health decision
+  std::vector<metrics::GnssEpochRecord> gnss;  // every fix fed, with the core's health decision
   std::vector<double> scan_ms;                 // fusion time per processed scan
   std::vector<fusion::ScanRecord> records;
   fusion::FaultCounters faults;

@@ -16,18 +16,18 @@ namespace {
 
 struct Format {
   const char* name;
-  harness::DatasetFormat format;
+  datasets::DatasetFormat format;
   bool lz4, zstd;
 };
 
-constexpr Format kFormats[] = {{"bag", harness::DatasetFormat::kBag, false, false},
-                               {"bag_lz4", harness::DatasetFormat::kBag, true, false},
-                               {"mcap", harness::DatasetFormat::kMcap, false, false},
-                               {"mcap_lz4", harness::DatasetFormat::kMcap, true, false},
-                               {"mcap_zstd", harness::DatasetFormat::kMcap, false, true}};
+constexpr Format kFormats[] = {{"bag", datasets::DatasetFormat::kBag, false, false},
+                               {"bag_lz4", datasets::DatasetFormat::kBag, true, false},
+                               {"mcap", datasets::DatasetFormat::kMcap, false, false},
+                               {"mcap_lz4", datasets::DatasetFormat::kMcap, true, false},
+                               {"mcap_zstd", datasets::DatasetFormat::kMcap, false, true}};
 
-harness::SensorLog SyntheticLog() {
-  harness::SensorLog log;
+datasets::SensorLog SyntheticLog() {
+  datasets::SensorLog log;
   worlds::Rng rng(1);
   for (int k = 0; k < 20; ++k) {
     fusion::PointCloud cloud;
@@ -44,10 +44,10 @@ harness::SensorLog SyntheticLog() {
   return log;
 }
 
-const harness::SensorLog& Log() {
-  static const harness::SensorLog log = [] {
+const datasets::SensorLog& Log() {
+  static const datasets::SensorLog log = [] {
     const char* path = std::getenv("GLIO_BENCH_DATASET");
-    return path != nullptr ? harness::ReadSensorLog(path, {}) : SyntheticLog();
+    return path != nullptr ? datasets::ReadSensorLog(path, {}) : SyntheticLog();
   }();
   return log;
 }
@@ -55,12 +55,12 @@ const harness::SensorLog& Log() {
 std::string OutPath(const Format& f) {
   return (std::filesystem::temp_directory_path() /
           (std::string("glio_bench_dataset_") + f.name +
-           (f.format == harness::DatasetFormat::kBag ? ".bag" : ".mcap")))
+           (f.format == datasets::DatasetFormat::kBag ? ".bag" : ".mcap")))
       .string();
 }
 
-harness::WriteOptions Options(const Format& f) {
-  harness::WriteOptions options;
+datasets::WriteOptions Options(const Format& f) {
+  datasets::WriteOptions options;
   options.format = f.format;
   options.lz4 = f.lz4;
   options.zstd = f.zstd;
@@ -69,10 +69,10 @@ harness::WriteOptions Options(const Format& f) {
 
 void BM_DatasetWrite(benchmark::State& state) {
   const Format& f = kFormats[state.range(0)];
-  const harness::SensorLog& log = Log();
+  const datasets::SensorLog& log = Log();
   std::uintmax_t bytes = 0;
   for (auto _ : state) {
-    harness::WriteDataset(OutPath(f), log, Options(f));
+    datasets::WriteDataset(OutPath(f), log, Options(f));
     bytes = std::filesystem::file_size(OutPath(f));
   }
   state.SetLabel(f.name);
@@ -82,12 +82,12 @@ void BM_DatasetWrite(benchmark::State& state) {
 
 void BM_DatasetRead(benchmark::State& state) {
   const Format& f = kFormats[state.range(0)];
-  harness::WriteDataset(OutPath(f), Log(), Options(f));
+  datasets::WriteDataset(OutPath(f), Log(), Options(f));
   const std::uintmax_t bytes = std::filesystem::file_size(OutPath(f));
   std::size_t messages = 0;
   for (auto _ : state) {
-    harness::ReadDataset(
-        OutPath(f), {}, [&](const harness::SensorMessage&) { ++messages; }, nullptr, nullptr);
+    datasets::ReadDataset(
+        OutPath(f), {}, [&](const feed::SensorMessage&) { ++messages; }, nullptr, nullptr);
   }
   benchmark::DoNotOptimize(messages);
   std::filesystem::remove(OutPath(f));

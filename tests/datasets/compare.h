@@ -10,8 +10,8 @@
 namespace glio_test {
 
 // Exact equality, except per-point times within time_tol_s (layouts that re-encode them).
-inline void ExpectSameMessages(const std::vector<harness::SensorMessage>& expected,
-                               const std::vector<harness::SensorMessage>& actual,
+inline void ExpectSameMessages(const std::vector<feed::SensorMessage>& expected,
+                               const std::vector<feed::SensorMessage>& actual,
                                double time_tol_s = 0.0) {
   ASSERT_EQ(expected.size(), actual.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -51,8 +51,8 @@ inline void ExpectSameMessages(const std::vector<harness::SensorMessage>& expect
 }
 
 // The truth and the metadata a reader gives back for a written log (bag, MCAP).
-inline void ExpectSameTruthAndMetadata(const harness::SensorLog& expected,
-                                       const harness::SensorLog& actual) {
+inline void ExpectSameTruthAndMetadata(const datasets::SensorLog& expected,
+                                       const datasets::SensorLog& actual) {
   EXPECT_EQ(actual.metadata.extrinsics.T_body_imu.matrix(),
             expected.metadata.extrinsics.T_body_imu.matrix());
   EXPECT_EQ(actual.metadata.lidar_model, expected.metadata.lidar_model);
@@ -66,7 +66,7 @@ inline void ExpectSameTruthAndMetadata(const harness::SensorLog& expected,
 // The glio::InputError of reading `path`, "" when it reads.
 inline std::string ReadError(const std::string& path) {
   try {
-    harness::ReadSensorLog(path, {});
+    datasets::ReadSensorLog(path, {});
   } catch (const glio::InputError& e) {
     return e.what();
   }

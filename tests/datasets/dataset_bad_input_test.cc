@@ -18,9 +18,9 @@ using glio_test::TempPath;
 std::string ErrorOf(const std::string& path) { return glio_test::ReadError(path); }
 
 TEST(DatasetBadInput, TruncatedBagIsAnError) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.5, 200, 31);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.5, 200, 31);
   const std::string path = TempPath("truncated.bag");
-  harness::WriteDataset(path, log, {});
+  datasets::WriteDataset(path, log, {});
   const auto size = std::filesystem::file_size(path);
   for (double keep : {0.9, 0.5, 0.1}) {
     std::filesystem::resize_file(path,
@@ -34,25 +34,25 @@ TEST(DatasetBadInput, TruncatedBagIsAnError) {
 }
 
 TEST(DatasetBadInput, BagWithoutLidarTopicIsAnError) {
-  harness::SensorLog log = glio_test::SyntheticLog(0.3, 10, 32);
+  datasets::SensorLog log = glio_test::SyntheticLog(0.3, 10, 32);
   log.messages.erase(std::remove_if(log.messages.begin(), log.messages.end(),
-                                    [](const harness::SensorMessage& m) {
+                                    [](const feed::SensorMessage& m) {
                                       return std::holds_alternative<fusion::PointCloud>(m);
                                     }),
                      log.messages.end());
   const std::string path = TempPath("nolidar.bag");
-  harness::WriteDataset(path, log, {});
+  datasets::WriteDataset(path, log, {});
   EXPECT_NE(ErrorOf(path).find("no LiDAR topic"), std::string::npos) << ErrorOf(path);
   std::filesystem::remove(path);
 }
 
 TEST(DatasetBadInput, CloudWithoutPointTimeFallsBackToAzimuth) {
-  harness::SensorLog log = glio_test::SyntheticLog(0.5, 720, 33);
-  log.metadata.cloud_layout = harness::CloudLayout::kXyzi;
+  datasets::SensorLog log = glio_test::SyntheticLog(0.5, 720, 33);
+  log.metadata.cloud_layout = datasets::CloudLayout::kXyzi;
   const std::string path = TempPath("notime.bag");
-  harness::WriteDataset(path, log, {});
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::WriteDataset(path, log, {});
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   EXPECT_EQ(report.scans_without_point_time, report.num_scans);
   EXPECT_EQ(report.scans_without_ring, report.num_scans);
   ASSERT_FALSE(report.warnings.empty());
@@ -72,7 +72,7 @@ TEST(DatasetBadInput, CloudWithoutPointTimeFallsBackToAzimuth) {
 }
 
 TEST(DatasetBadInput, NonMonotonicStampsAndNanPointsAreDroppedAndCounted) {
-  harness::SensorLog log = glio_test::SyntheticLog(1.0, 100, 34);
+  datasets::SensorLog log = glio_test::SyntheticLog(1.0, 100, 34);
   int scan = 0, imu = 0;
   std::size_t nan_points = 0;
   for (auto& m : log.messages) {
@@ -86,9 +86,9 @@ TEST(DatasetBadInput, NonMonotonicStampsAndNanPointsAreDroppedAndCounted) {
     }
   }
   const std::string path = TempPath("nonmono.bag");
-  harness::WriteDataset(path, log, {});
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::WriteDataset(path, log, {});
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   EXPECT_EQ(report.non_monotonic_dropped, 2u);
   EXPECT_EQ(report.nan_points_dropped, nan_points - 2);  // the dropped scan's two are not seen
   EXPECT_EQ(back.messages.size(), log.messages.size() - 2);
@@ -116,12 +116,12 @@ TEST(DatasetPointTime, DetectsTheDriverConventions) {
                         Case{6, 0.0, 99.9e6, false, 1e-9},          // Ouster
                         Case{6, 0.0, 99.9e3, false, 1e-6},          // microseconds
                         Case{8, stamp * 1e9, stamp * 1e9 + 99.9e6, true, 1e-9}}) {  // Livox ns
-    const auto d = harness::DetectPointTime("t", c.type, c.lo, c.hi, stamp, 0.1);
+    const auto d = datasets::DetectPointTime("t", c.type, c.lo, c.hi, stamp, 0.1);
     ASSERT_TRUE(d.has_value()) << int(c.type) << " " << c.hi;
     EXPECT_EQ(d->absolute, c.absolute) << d->Describe();
     EXPECT_EQ(d->scale_s, c.scale) << d->Describe();
   }
-  EXPECT_FALSE(harness::DetectPointTime("t", 8, 0.0, 5e12, stamp, 0.1).has_value());
+  EXPECT_FALSE(datasets::DetectPointTime("t", 8, 0.0, 5e12, stamp, 0.1).has_value());
 }
 
 }  // namespace

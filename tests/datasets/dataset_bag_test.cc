@@ -16,11 +16,11 @@ using glio_test::SyntheticLog;
 using glio_test::TempPath;
 
 TEST(DatasetBag, RoundTripIsExact) {
-  const harness::SensorLog log = SyntheticLog(1.0, 500, 7);
+  const datasets::SensorLog log = SyntheticLog(1.0, 500, 7);
   const std::string path = TempPath("roundtrip.bag");
-  harness::WriteDataset(path, log, {});
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::WriteDataset(path, log, {});
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   ExpectSameMessages(log.messages, back.messages);
   EXPECT_EQ(report.lidar_topic, "/points");
   EXPECT_EQ(report.imu_topic, "/imu/data");
@@ -35,28 +35,28 @@ TEST(DatasetBag, RoundTripIsExact) {
 }
 
 TEST(DatasetBag, RobosenseOusterAndLz4RoundTrip) {
-  const harness::SensorLog base = SyntheticLog(0.5, 300, 8);
+  const datasets::SensorLog base = SyntheticLog(0.5, 300, 8);
   struct Case {
-    harness::CloudLayout layout;
+    datasets::CloudLayout layout;
     bool lz4;
     double tol_s;
     const char* convention;
   };
-  for (const Case& c : {Case{harness::CloudLayout::kRobosense, false, 1e-6,
+  for (const Case& c : {Case{datasets::CloudLayout::kRobosense, false, 1e-6,
                              "field 'timestamp' float64, absolute, seconds"},
-                        Case{harness::CloudLayout::kOuster, false, 1e-9,
+                        Case{datasets::CloudLayout::kOuster, false, 1e-9,
                              "field 't' uint32, relative to the scan stamp, nanoseconds"},
-                        Case{harness::CloudLayout::kVelodyne, true, 0.0,
+                        Case{datasets::CloudLayout::kVelodyne, true, 0.0,
                              "field 'time' float32, relative to the scan stamp, seconds"}}) {
-    harness::SensorLog log = base;
+    datasets::SensorLog log = base;
     log.metadata.cloud_layout = c.layout;
     const std::string path = TempPath("layout.bag");
-    harness::WriteOptions options;
+    datasets::WriteOptions options;
     options.lz4 = c.lz4;
-    harness::WriteDataset(path, log, options);
-    harness::ReadReport report;
-    const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
-    SCOPED_TRACE(harness::ToString(c.layout));
+    datasets::WriteDataset(path, log, options);
+    datasets::ReadReport report;
+    const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
+    SCOPED_TRACE(datasets::ToString(c.layout));
     ExpectSameMessages(log.messages, back.messages, c.tol_s);
     EXPECT_EQ(report.point_time_convention, c.convention);
     std::filesystem::remove(path);
@@ -65,11 +65,11 @@ TEST(DatasetBag, RobosenseOusterAndLz4RoundTrip) {
 
 TEST(DatasetBag, StreamingWriterKeepsWriteOrderAtEqualStamps) {
   // Many messages at one publish time: record times are made strictly increasing.
-  harness::DatasetMetadata meta;
+  datasets::DatasetMetadata meta;
   const std::string path = TempPath("ties.bag");
-  std::vector<harness::SensorMessage> written;
+  std::vector<feed::SensorMessage> written;
   {
-    harness::DatasetWriter writer(path, meta, {});
+    datasets::DatasetWriter writer(path, meta, {});
     worlds::Rng rng(3);
     for (int i = 0; i < 5; ++i) {
       fusion::PointCloud cloud = glio_test::SyntheticSweep(1.0 + i, 50, &rng);
@@ -78,17 +78,16 @@ TEST(DatasetBag, StreamingWriterKeepsWriteOrderAtEqualStamps) {
       imu.t_s = 1.0 + i;
       fusion::GnssFix fix;
       fix.t_s = 1.0 + i;
-      for (const harness::SensorMessage& m :
-           {harness::SensorMessage(imu), harness::SensorMessage(fix),
-            harness::SensorMessage(cloud)}) {
+      for (const feed::SensorMessage& m :
+           {feed::SensorMessage(imu), feed::SensorMessage(fix), feed::SensorMessage(cloud)}) {
         writer.Write(m);
         written.push_back(m);
       }
     }
     writer.Close();
   }
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   // Azimuth times are not needed: the zero time field is kept as is.
   EXPECT_EQ(report.scans_without_point_time, 0u);
   ExpectSameMessages(written, back.messages);
@@ -96,9 +95,9 @@ TEST(DatasetBag, StreamingWriterKeepsWriteOrderAtEqualStamps) {
 }
 
 TEST(DatasetBag, ReadBackByPythonRosbag) {
-  const harness::SensorLog log = SyntheticLog(1.0, 200, 9);
+  const datasets::SensorLog log = SyntheticLog(1.0, 200, 9);
   const std::string path = TempPath("python.bag");
-  harness::WriteDataset(path, log, {});
+  datasets::WriteDataset(path, log, {});
   std::size_t scans = 0, imu = 0, gnss = 0;
   for (const auto& m : log.messages) {
     scans += std::holds_alternative<fusion::PointCloud>(m);
@@ -117,8 +116,8 @@ TEST(DatasetBag, QuantizeStampIsIdempotent) {
   worlds::Rng rng(11);
   for (int i = 0; i < 10000; ++i) {
     const double t = i < 5000 ? rng.Uniform(0.0, 3600.0) : rng.Uniform(1.6e9, 1.7e9);
-    const double q = harness::QuantizeStamp(t);
-    ASSERT_EQ(harness::QuantizeStamp(q), q) << "sample " << i;
+    const double q = datasets::QuantizeStamp(t);
+    ASSERT_EQ(datasets::QuantizeStamp(q), q) << "sample " << i;
     ASSERT_NEAR(q, t, 0.6e-9 * std::max(1.0, t / 1e6)) << "sample " << i;
   }
 }

@@ -21,9 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using glio_test::TempPath;
 
-std::string ErrorOf(const std::string& path, harness::ReadReport* report = nullptr) {
+std::string ErrorOf(const std::string& path, datasets::ReadReport* report = nullptr) {
   try {
-    harness::ReadSensorLog(path, {}, report);
+    datasets::ReadSensorLog(path, {}, report);
   } catch (const glio::InputError& e) {
     return e.what();
   }
@@ -31,12 +31,12 @@ std::string ErrorOf(const std::string& path, harness::ReadReport* report = nullp
 }
 
 // A KITTI-style folder of the synthetic log.
-std::string WriteKitti(const std::string& name, const harness::SensorLog& log) {
+std::string WriteKitti(const std::string& name, const datasets::SensorLog& log) {
   const std::string dir = TempPath(name);
   fs::remove_all(dir);
-  harness::WriteOptions options;
-  options.format = harness::DatasetFormat::kKitti;
-  harness::WriteDataset(dir, log, options);
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kKitti;
+  datasets::WriteDataset(dir, log, options);
   return dir;
 }
 
@@ -71,47 +71,47 @@ std::string LineOf(const fs::path& path, int index) {
 TEST(DatasetChecks, BoundsRejectOnlyTheImpossible) {
   fusion::ImuSample s;
   s.accel_mps2 = {0.0, 0.0, 9.81};
-  EXPECT_EQ(harness::ImpossibleImu(s), "");
+  EXPECT_EQ(datasets::ImpossibleImu(s), "");
   s.accel_mps2.x() = 16.0 * 9.81;  // a saturated +-16 g sensor: real data
-  EXPECT_EQ(harness::ImpossibleImu(s), "");
+  EXPECT_EQ(datasets::ImpossibleImu(s), "");
   s.accel_mps2.x() = 1e6;
-  EXPECT_NE(harness::ImpossibleImu(s).find("accel"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleImu(s).find("accel"), std::string::npos);
   s.accel_mps2.x() = 0.0;
   s.gyro_radps.z() = std::nan("");
-  EXPECT_NE(harness::ImpossibleImu(s).find("gyro"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleImu(s).find("gyro"), std::string::npos);
 
   fusion::GnssFix f;
   f.status = fusion::GnssStatus::kFixed;
   f.lat_deg = 34.0;
   f.num_sats = 12;
-  EXPECT_EQ(harness::ImpossibleGnss(f), "");
+  EXPECT_EQ(datasets::ImpossibleGnss(f), "");
   f.lat_deg = 95.0;
-  EXPECT_NE(harness::ImpossibleGnss(f).find("latitude"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleGnss(f).find("latitude"), std::string::npos);
   f.lat_deg = 34.0;
   f.position_cov_enu_m2(1, 1) = -1.0;
-  EXPECT_NE(harness::ImpossibleGnss(f).find("covariance"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleGnss(f).find("covariance"), std::string::npos);
   f.position_cov_enu_m2(1, 1) = std::nan("");
-  EXPECT_NE(harness::ImpossibleGnss(f).find("covariance"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleGnss(f).find("covariance"), std::string::npos);
   // No fix: NavSatFix carries NaN positions; only the satellites are checked.
   f.status = fusion::GnssStatus::kNone;
   f.lat_deg = std::nan("");
-  EXPECT_EQ(harness::ImpossibleGnss(f), "");
+  EXPECT_EQ(datasets::ImpossibleGnss(f), "");
 
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  EXPECT_EQ(harness::ImpossiblePose(T), "");
+  EXPECT_EQ(datasets::ImpossiblePose(T), "");
   T.linear()(0, 0) = 2.0;
-  EXPECT_NE(harness::ImpossiblePose(T).find("rotation"), std::string::npos);
+  EXPECT_NE(datasets::ImpossiblePose(T).find("rotation"), std::string::npos);
   T.linear()(0, 0) = std::nan("");
-  EXPECT_NE(harness::ImpossiblePose(T).find("finite"), std::string::npos);
-  EXPECT_NE(harness::ImpossibleLidarRate(0.0), "");
-  EXPECT_NE(harness::ImpossibleLidarRate(-10.0), "");
-  EXPECT_EQ(harness::ImpossibleLidarRate(10.0), "");
+  EXPECT_NE(datasets::ImpossiblePose(T).find("finite"), std::string::npos);
+  EXPECT_NE(datasets::ImpossibleLidarRate(0.0), "");
+  EXPECT_NE(datasets::ImpossibleLidarRate(-10.0), "");
+  EXPECT_EQ(datasets::ImpossibleLidarRate(10.0), "");
 }
 
 TEST(DatasetChecks, SaturatedImuIsDroppedAndCounted) {
-  harness::SensorLog log = glio_test::SyntheticLog(1.0, 64, 41);
+  datasets::SensorLog log = glio_test::SyntheticLog(1.0, 64, 41);
   int changed = 0;
-  for (harness::SensorMessage& m : log.messages) {
+  for (feed::SensorMessage& m : log.messages) {
     auto* s = std::get_if<fusion::ImuSample>(&m);
     if (s != nullptr && s->t_s > 0.2 && s->t_s < 0.4) {
       s->accel_mps2.z() = (changed % 2 == 0) ? 1e6 : 1e300;
@@ -119,18 +119,18 @@ TEST(DatasetChecks, SaturatedImuIsDroppedAndCounted) {
     }
   }
   ASSERT_GT(changed, 10);
-  for (const harness::DatasetFormat format :
-       {harness::DatasetFormat::kBag, harness::DatasetFormat::kKitti}) {
-    const std::string path = format == harness::DatasetFormat::kBag ? TempPath("saturated.bag")
-                                                                    : TempPath("saturated_kitti");
+  for (const datasets::DatasetFormat format :
+       {datasets::DatasetFormat::kBag, datasets::DatasetFormat::kKitti}) {
+    const std::string path = format == datasets::DatasetFormat::kBag ? TempPath("saturated.bag")
+                                                                     : TempPath("saturated_kitti");
     fs::remove_all(path);
-    harness::WriteOptions options;
+    datasets::WriteOptions options;
     options.format = format;
-    harness::WriteDataset(path, log, options);
-    harness::ReadReport report;
-    const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+    datasets::WriteDataset(path, log, options);
+    datasets::ReadReport report;
+    const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
     EXPECT_EQ(report.impossible_imu_dropped, static_cast<std::size_t>(changed)) << path;
-    for (const harness::SensorMessage& m : back.messages) {
+    for (const feed::SensorMessage& m : back.messages) {
       if (const auto* s = std::get_if<fusion::ImuSample>(&m)) {
         ASSERT_LT(s->accel_mps2.norm(), 100.0) << path << " t " << s->t_s;
       }
@@ -143,7 +143,7 @@ TEST(DatasetChecks, SaturatedImuIsDroppedAndCounted) {
 }
 
 TEST(DatasetChecks, ImpossibleGnssRejectsTheDatasetNamingFileLineAndField) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.6, 32, 42);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.6, 32, 42);
   const std::string dir = WriteKitti("gnss_bad_kitti", log);
   const fs::path gnss = fs::path(dir) / "gnss.csv";
   const std::string original = ReadText(gnss);
@@ -175,7 +175,7 @@ TEST(DatasetChecks, ImpossibleGnssRejectsTheDatasetNamingFileLineAndField) {
 }
 
 TEST(DatasetChecks, BadExtrinsicsAndRateAreRejected) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.5, 32, 43);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.5, 32, 43);
   const std::string dir = WriteKitti("calib_bad_kitti", log);
   const fs::path calib = fs::path(dir) / "calib.yaml";
   const std::string original = ReadText(calib);
@@ -197,11 +197,11 @@ TEST(DatasetChecks, BadExtrinsicsAndRateAreRejected) {
 }
 
 TEST(DatasetChecks, TimesTxtLinesAreDataNotHeaders) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.6, 32, 44);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.6, 32, 44);
   const std::string dir = WriteKitti("times_kitti", log);
   const fs::path times = fs::path(dir) / "times.txt";
   const std::string original = ReadText(times);
-  harness::ReadReport report;
+  datasets::ReadReport report;
   ASSERT_EQ(ErrorOf(dir, &report), "");
   const std::size_t scans = report.num_scans;
   // A leading space or '+' is still the same stamp: no scan is lost or shifted.
@@ -223,9 +223,9 @@ TEST(DatasetChecks, TimesTxtLinesAreDataNotHeaders) {
 }
 
 TEST(DatasetChecks, ImpossiblePointTimesAreDroppedAndCounted) {
-  harness::SensorLog log = glio_test::SyntheticLog(0.5, 64, 45);
+  datasets::SensorLog log = glio_test::SyntheticLog(0.5, 64, 45);
   std::size_t bad = 0;
-  for (harness::SensorMessage& m : log.messages) {
+  for (feed::SensorMessage& m : log.messages) {
     if (auto* c = std::get_if<fusion::PointCloud>(&m)) {
       c->time_offset_s[3] = 1e30f;
       ++bad;
@@ -233,10 +233,10 @@ TEST(DatasetChecks, ImpossiblePointTimesAreDroppedAndCounted) {
   }
   // The bag reader refuses a time field spanning 1e30 s already; the KITTI side file took it.
   const std::string path = WriteKitti("point_times_kitti", log);
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   EXPECT_EQ(report.impossible_point_times_dropped, bad);
-  for (const harness::SensorMessage& m : back.messages) {
+  for (const feed::SensorMessage& m : back.messages) {
     if (const auto* c = std::get_if<fusion::PointCloud>(&m)) {
       for (float t : c->time_offset_s) ASSERT_LT(t, 1.0f);
     }
@@ -244,7 +244,7 @@ TEST(DatasetChecks, ImpossiblePointTimesAreDroppedAndCounted) {
 }
 
 TEST(DatasetChecks, FifoInPlaceOfAScanIsRefused) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.5, 32, 46);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.5, 32, 46);
   const std::string dir = WriteKitti("fifo_kitti", log);
   const fs::path scan = fs::path(dir) / "velodyne" / "000002.bin";
   fs::remove(scan);

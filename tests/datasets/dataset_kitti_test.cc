@@ -11,23 +11,23 @@
 namespace {
 
 // `log` written as a KITTI-style folder in a fresh temporary folder `name`; returns its path.
-std::string WriteKitti(const char* name, const harness::SensorLog& log) {
+std::string WriteKitti(const char* name, const datasets::SensorLog& log) {
   const std::string dir = glio_test::TempPath(name);
   std::filesystem::remove_all(dir);
-  harness::WriteOptions options;
-  options.format = harness::DatasetFormat::kKitti;
-  harness::WriteDataset(dir, log, options);
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kKitti;
+  datasets::WriteDataset(dir, log, options);
   return dir;
 }
 
 TEST(DatasetKitti, RoundTripIsExact) {
-  const harness::SensorLog log = glio_test::SyntheticLog(1.0, 400, 21);
+  const datasets::SensorLog log = glio_test::SyntheticLog(1.0, 400, 21);
   const std::string dir = WriteKitti("kitti_roundtrip", log);
   // The KITTI file layout: 16 bytes per point, 6 bytes of side data per point.
   EXPECT_EQ(std::filesystem::file_size(dir + "/velodyne/000000.bin"), 400u * 16);
   EXPECT_EQ(std::filesystem::file_size(dir + "/velodyne_times/000000.bin"), 400u * 6);
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(dir, {}, &report);
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(dir, {}, &report);
   glio_test::ExpectSameMessages(log.messages, back.messages);
   EXPECT_TRUE(report.warnings.empty());
   EXPECT_EQ(report.extrinsics_source, "calib.yaml");
@@ -45,11 +45,11 @@ TEST(DatasetKitti, RoundTripIsExact) {
 }
 
 TEST(DatasetKitti, PosesTxtAloneGivesTruthAtScanStamps) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.5, 50, 22);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.5, 50, 22);
   const std::string dir = WriteKitti("kitti_poses", log);
   std::filesystem::remove(dir + "/ground_truth.tum");
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(dir, {}, &report);
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(dir, {}, &report);
   EXPECT_EQ(report.truth_topic, "poses.txt");
   ASSERT_EQ(back.truth.size(), report.num_scans);
   // Relative motion between scans equals the truth's (world = body at the first scan).
@@ -62,11 +62,11 @@ TEST(DatasetKitti, PosesTxtAloneGivesTruthAtScanStamps) {
 }
 
 TEST(DatasetKitti, BadCsvLineNamesFileAndLine) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.3, 20, 23);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.3, 20, 23);
   const std::string dir = WriteKitti("kitti_bad", log);
   std::ofstream(dir + "/imu.csv", std::ios::app) << "5.000000000,1,2,x,4,5,6\n";
   try {
-    harness::ReadSensorLog(dir, {});
+    datasets::ReadSensorLog(dir, {});
     FAIL() << "expected a glio::InputError";
   } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("imu.csv:"), std::string::npos) << e.what();
@@ -78,27 +78,27 @@ TEST(DatasetKitti, BadCsvLineNamesFileAndLine) {
 // A times.txt line of vertical tab or form feed is blank (operator>> splits it into no cells); it
 // used to end the reader with an uncaught std::out_of_range (found by tests/fuzz/fuzz_kitti).
 TEST(DatasetKitti, WhitespaceOnlyTimesLineIsBlank) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.3, 20, 24);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.3, 20, 24);
   const std::string dir = WriteKitti("kitti_vtab", log);
-  const harness::SensorLog before = harness::ReadSensorLog(dir, {});
+  const datasets::SensorLog before = datasets::ReadSensorLog(dir, {});
   std::ifstream in(dir + "/times.txt");
   std::string first, rest, line;
   std::getline(in, first);
   while (std::getline(in, line)) rest += line + "\n";
   in.close();
   std::ofstream(dir + "/times.txt") << first << "\n\v\n \f\t\n" << rest;
-  const harness::SensorLog after = harness::ReadSensorLog(dir, {});
+  const datasets::SensorLog after = datasets::ReadSensorLog(dir, {});
   glio_test::ExpectSameMessages(before.messages, after.messages);
   std::filesystem::remove_all(dir);
 }
 
 // feed_order.csv counts are whole numbers >= 0: -5 was cast to size_t (undefined behaviour).
 TEST(DatasetKitti, NegativeFeedOrderCountNamesFileAndLine) {
-  const harness::SensorLog log = glio_test::SyntheticLog(0.3, 20, 25);
+  const datasets::SensorLog log = glio_test::SyntheticLog(0.3, 20, 25);
   const std::string dir = WriteKitti("kitti_order", log);
   std::ofstream(dir + "/feed_order.csv") << "scan,imu_before,gnss_before\n0,-5.0,0\n";
   try {
-    harness::ReadSensorLog(dir, {});
+    datasets::ReadSensorLog(dir, {});
     FAIL() << "expected a glio::InputError";
   } catch (const glio::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("feed_order.csv:2: column imu_before"), std::string::npos)

@@ -15,7 +15,7 @@
 
 namespace {
 
-namespace mcap = harness::internal::mcap;
+namespace mcap = datasets::internal::mcap;
 using glio_test::TempPath;
 
 std::string ErrorOf(const std::string& path) { return glio_test::ReadError(path); }
@@ -32,10 +32,10 @@ void Put(const std::string& path, const std::string& bytes) {
 // A valid recording of the synthetic log (LZ4 chunks when asked).
 std::string Recording(const std::string& name, bool lz4) {
   const std::string path = TempPath(name);
-  harness::WriteOptions options;
-  options.format = harness::DatasetFormat::kMcap;
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kMcap;
   options.lz4 = lz4;
-  harness::WriteDataset(path, glio_test::SyntheticLog(0.5, 2000, 41), options);
+  datasets::WriteDataset(path, glio_test::SyntheticLog(0.5, 2000, 41), options);
   return path;
 }
 

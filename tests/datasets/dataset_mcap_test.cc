@@ -26,22 +26,22 @@ std::string Bytes(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-harness::WriteOptions Mcap(bool lz4 = false, bool zstd = false) {
-  harness::WriteOptions options;
-  options.format = harness::DatasetFormat::kMcap;
+datasets::WriteOptions Mcap(bool lz4 = false, bool zstd = false) {
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kMcap;
   options.lz4 = lz4;
   options.zstd = zstd;
   return options;
 }
 
 TEST(DatasetMcap, RoundTripIsExact) {
-  const harness::SensorLog log = SyntheticLog(1.0, 500, 7);
+  const datasets::SensorLog log = SyntheticLog(1.0, 500, 7);
   const std::string path = TempPath("roundtrip.mcap");
-  harness::WriteDataset(path, log, Mcap());
-  harness::ReadReport report;
-  const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+  datasets::WriteDataset(path, log, Mcap());
+  datasets::ReadReport report;
+  const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
   ExpectSameMessages(log.messages, back.messages);
-  EXPECT_EQ(report.format, harness::DatasetFormat::kMcap);
+  EXPECT_EQ(report.format, datasets::DatasetFormat::kMcap);
   EXPECT_EQ(report.lidar_topic, "/points");
   EXPECT_EQ(report.imu_topic, "/imu/data");
   EXPECT_EQ(report.gnss_topic, "/gnss/fix");
@@ -57,31 +57,31 @@ TEST(DatasetMcap, RoundTripIsExact) {
 }
 
 TEST(DatasetMcap, EveryLayoutAndCompressionRoundTrips) {
-  const harness::SensorLog base = SyntheticLog(0.5, 300, 8);
+  const datasets::SensorLog base = SyntheticLog(0.5, 300, 8);
   struct Case {
-    harness::CloudLayout layout;
+    datasets::CloudLayout layout;
     bool lz4, zstd;
     double tol_s;
   };
   std::uintmax_t plain_size = 0;
-  for (const Case& c : {Case{harness::CloudLayout::kVelodyne, false, false, 0.0},
-                        Case{harness::CloudLayout::kRobosense, false, false, 1e-6},
-                        Case{harness::CloudLayout::kOuster, false, false, 1e-9},
-                        Case{harness::CloudLayout::kVelodyne, true, false, 0.0},
-                        Case{harness::CloudLayout::kVelodyne, false, true, 0.0}}) {
-    harness::SensorLog log = base;
+  for (const Case& c : {Case{datasets::CloudLayout::kVelodyne, false, false, 0.0},
+                        Case{datasets::CloudLayout::kRobosense, false, false, 1e-6},
+                        Case{datasets::CloudLayout::kOuster, false, false, 1e-9},
+                        Case{datasets::CloudLayout::kVelodyne, true, false, 0.0},
+                        Case{datasets::CloudLayout::kVelodyne, false, true, 0.0}}) {
+    datasets::SensorLog log = base;
     log.metadata.cloud_layout = c.layout;
     const std::string path = TempPath("layout.mcap");
-    harness::WriteDataset(path, log, Mcap(c.lz4, c.zstd));
-    SCOPED_TRACE(std::string(harness::ToString(c.layout)) + (c.lz4 ? " lz4" : "") +
+    datasets::WriteDataset(path, log, Mcap(c.lz4, c.zstd));
+    SCOPED_TRACE(std::string(datasets::ToString(c.layout)) + (c.lz4 ? " lz4" : "") +
                  (c.zstd ? " zstd" : ""));
     const std::uintmax_t size = std::filesystem::file_size(path);
-    if (!c.lz4 && !c.zstd && c.layout == harness::CloudLayout::kVelodyne) plain_size = size;
+    if (!c.lz4 && !c.zstd && c.layout == datasets::CloudLayout::kVelodyne) plain_size = size;
     if (c.lz4 || c.zstd) {
       EXPECT_LT(size, plain_size);  // the chunks are compressed
     }
-    harness::ReadReport report;
-    const harness::SensorLog back = harness::ReadSensorLog(path, {}, &report);
+    datasets::ReadReport report;
+    const datasets::SensorLog back = datasets::ReadSensorLog(path, {}, &report);
     ExpectSameMessages(log.messages, back.messages, c.tol_s);
     EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
     std::filesystem::remove(path);
@@ -89,10 +89,10 @@ TEST(DatasetMcap, EveryLayoutAndCompressionRoundTrips) {
 }
 
 TEST(DatasetMcap, SameInputGivesByteIdenticalFiles) {
-  const harness::SensorLog log = SyntheticLog(0.5, 200, 9);
-  for (const harness::WriteOptions& options : {Mcap(), Mcap(false, true)}) {
-    harness::WriteDataset(TempPath("same_a.mcap"), log, options);
-    harness::WriteDataset(TempPath("same_b.mcap"), log, options);
+  const datasets::SensorLog log = SyntheticLog(0.5, 200, 9);
+  for (const datasets::WriteOptions& options : {Mcap(), Mcap(false, true)}) {
+    datasets::WriteDataset(TempPath("same_a.mcap"), log, options);
+    datasets::WriteDataset(TempPath("same_b.mcap"), log, options);
     const std::string a = Bytes(TempPath("same_a.mcap"));
     EXPECT_GT(a.size(), 1000u);
     EXPECT_EQ(a, Bytes(TempPath("same_b.mcap")));
@@ -109,7 +109,7 @@ std::uint64_t U64At(const std::string& bytes, std::size_t at) {
 }
 
 TEST(DatasetMcap, Crc32OfTheStandardCheckValueAndCombinedCrcs) {
-  namespace mcap = harness::internal::mcap;
+  namespace mcap = datasets::internal::mcap;
   const std::string check = "123456789";
   const auto* p = reinterpret_cast<const std::uint8_t*>(check.data());
   EXPECT_EQ(mcap::Crc32(0, p, check.size()), 0xCBF43926u);
@@ -127,9 +127,9 @@ TEST(DatasetMcap, Crc32OfTheStandardCheckValueAndCombinedCrcs) {
 }
 
 TEST(DatasetMcap, DataEndHoldsTheCrcOfTheDataSection) {
-  for (const harness::WriteOptions& options : {Mcap(), Mcap(true, false)}) {
+  for (const datasets::WriteOptions& options : {Mcap(), Mcap(true, false)}) {
     const std::string path = TempPath("data_crc.mcap");
-    harness::WriteDataset(path, SyntheticLog(0.5, 3000, 13), options);
+    datasets::WriteDataset(path, SyntheticLog(0.5, 3000, 13), options);
     const std::string bytes = Bytes(path);
     // Footer: 9-byte record header, summary_start, summary_offset_start, summary_crc; magic.
     const std::size_t footer = bytes.size() - 8 - 9 - 20;
@@ -139,14 +139,14 @@ TEST(DatasetMcap, DataEndHoldsTheCrcOfTheDataSection) {
     ASSERT_EQ(U64At(bytes, data_end + 1), 4u);
     std::uint32_t stored = 0;
     std::memcpy(&stored, bytes.data() + data_end + 9, 4);
-    EXPECT_EQ(stored, harness::internal::mcap::Crc32(
+    EXPECT_EQ(stored, datasets::internal::mcap::Crc32(
                           0, reinterpret_cast<const std::uint8_t*>(bytes.data()), data_end));
     std::filesystem::remove(path);
   }
 }
 
 // The official reader's view of a file of ours: counts, schema names, a cloud, a fix.
-void ExpectReadByMcapCore(const harness::SensorLog& log, const std::string& path) {
+void ExpectReadByMcapCore(const datasets::SensorLog& log, const std::string& path) {
   nlohmann::json expect;
   std::size_t scans = 0, imu = 0, gnss = 0;
   const fusion::PointCloud* cloud = nullptr;
@@ -193,10 +193,10 @@ void ExpectReadByMcapCore(const harness::SensorLog& log, const std::string& path
 }
 
 TEST(DatasetMcap, ReadByTheOfficialTypeScriptReader) {
-  const harness::SensorLog log = SyntheticLog(1.0, 200, 10);
-  for (const harness::WriteOptions& options : {Mcap(), Mcap(true, false), Mcap(false, true)}) {
+  const datasets::SensorLog log = SyntheticLog(1.0, 200, 10);
+  for (const datasets::WriteOptions& options : {Mcap(), Mcap(true, false), Mcap(false, true)}) {
     const std::string path = TempPath("official.mcap");
-    harness::WriteDataset(path, log, options);
+    datasets::WriteDataset(path, log, options);
     ExpectReadByMcapCore(log, path);
     std::filesystem::remove(path);
   }

@@ -28,14 +28,16 @@ inline fusion::PointCloud SyntheticSweep(double t_start_s, int num_points, world
   return cloud;
 }
 
-inline harness::SensorLog SyntheticLog(double duration_s, int points_per_scan, std::uint64_t seed) {
+inline datasets::SensorLog SyntheticLog(double duration_s,
+                                        int points_per_scan,
+                                        std::uint64_t seed) {
   worlds::Rng rng(seed);
-  harness::SensorLog log;
+  datasets::SensorLog log;
   log.metadata.lidar_model = "vlp16";
   log.metadata.source = "synthetic";
   for (int i = 0; i * 0.005 < duration_s; ++i) {
     fusion::ImuSample s;
-    s.t_s = harness::QuantizeStamp(i * 0.005);
+    s.t_s = datasets::QuantizeStamp(i * 0.005);
     s.accel_mps2 =
         Eigen::Vector3d(rng.Normal(0, 0.1), rng.Normal(0, 0.1), 9.81 + rng.Normal(0, 0.1));
     s.gyro_radps = Eigen::Vector3d(rng.Normal(0, 0.01), rng.Normal(0, 0.01), rng.Normal(0, 0.01));
@@ -43,7 +45,7 @@ inline harness::SensorLog SyntheticLog(double duration_s, int points_per_scan, s
   }
   for (int i = 0; i * 0.1 < duration_s; ++i) {
     fusion::GnssFix f;
-    f.t_s = harness::QuantizeStamp(i * 0.1 + 0.05);
+    f.t_s = datasets::QuantizeStamp(i * 0.1 + 0.05);
     f.lat_deg = 30.5 + rng.Normal(0, 1e-6);
     f.lon_deg = 114.3 + rng.Normal(0, 1e-6);
     f.alt_m = 20.0 + rng.Normal(0, 0.1);
@@ -52,17 +54,18 @@ inline harness::SensorLog SyntheticLog(double duration_s, int points_per_scan, s
     f.position_cov_enu_m2 = Eigen::Vector3d(0.01 * (1 + i % 3), 0.02, 0.05).asDiagonal();
     f.position_cov_enu_m2(0, 1) = f.position_cov_enu_m2(1, 0) = 0.001 * i;
     log.messages.push_back(f);
-    log.messages.push_back(SyntheticSweep(harness::QuantizeStamp(i * 0.1), points_per_scan, &rng));
+    log.messages.push_back(SyntheticSweep(datasets::QuantizeStamp(i * 0.1), points_per_scan, &rng));
   }
   std::stable_sort(log.messages.begin(), log.messages.end(),
-                   [](const harness::SensorMessage& a, const harness::SensorMessage& b) {
-                     const double ta = harness::MessageArrival(a), tb = harness::MessageArrival(b);
+                   [](const feed::SensorMessage& a, const feed::SensorMessage& b) {
+                     const double ta = datasets::MessageArrival(a),
+                                  tb = datasets::MessageArrival(b);
                      if (ta != tb) return ta < tb;
-                     return harness::MessageRank(a) < harness::MessageRank(b);
+                     return datasets::MessageRank(a) < datasets::MessageRank(b);
                    });
   for (int i = 0; i * 0.01 < duration_s; ++i) {
     fusion::StampedPose p;
-    p.t_s = harness::QuantizeStamp(i * 0.01);
+    p.t_s = datasets::QuantizeStamp(i * 0.01);
     p.T_world_body = fusion::MakePose({0.5 * p.t_s, 0.1 * p.t_s, 0.0}, 0.0, 0.01, 0.2 * p.t_s);
     log.truth.push_back(p);
   }

@@ -19,13 +19,13 @@ inline int FuzzDatasetFile(const std::filesystem::path& dir,
   if (size > 1024 * 1024) return 0;
   const std::string path = (dir / file_name).string();
   Write(path, std::string(reinterpret_cast<const char*>(data), size));
-  harness::SensorLog log;
+  datasets::SensorLog log;
   try {
-    log = harness::ReadSensorLog(path, {});
+    log = datasets::ReadSensorLog(path, {});
   } catch (const glio::InputError&) {
     return 0;
   }
-  for (const harness::SensorMessage& m : log.messages) {
+  for (const feed::SensorMessage& m : log.messages) {
     if (const auto* s = std::get_if<fusion::ImuSample>(&m)) {
       GLIO_FUZZ_CHECK(s->accel_mps2.allFinite() && std::isfinite(s->t_s));
     } else if (const auto* c = std::get_if<fusion::PointCloud>(&m)) {

@@ -26,14 +26,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::filesystem::create_directories(dir / "velodyne_times");
   const std::vector<std::string> parts = glio_fuzz::Split(data, size, std::size(kFiles));
   for (std::size_t i = 0; i < parts.size(); ++i) glio_fuzz::Write(dir / kFiles[i], parts[i]);
-  harness::SensorLog log;
+  datasets::SensorLog log;
   try {
-    log = harness::ReadSensorLog(dir.string(), {});
+    log = datasets::ReadSensorLog(dir.string(), {});
   } catch (const glio::InputError&) {
     return 0;
   }
   double last_imu = -INFINITY;
-  for (const harness::SensorMessage& m : log.messages) {
+  for (const feed::SensorMessage& m : log.messages) {
     if (const auto* s = std::get_if<fusion::ImuSample>(&m)) {
       GLIO_FUZZ_CHECK(s->accel_mps2.allFinite() && s->gyro_radps.allFinite());
       GLIO_FUZZ_CHECK(s->t_s > last_imu);

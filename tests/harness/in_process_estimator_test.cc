@@ -78,19 +78,20 @@ TEST(InProcessEstimator, RunsBesideTheCoreOnTheSameMessagesAndIsScored) {
   const ModeRun& still = loop.modes[1];
   EXPECT_FALSE(still.core_mode.has_value());
   EXPECT_EQ(static_cast<int>(still.estimate_orchard.size()), loop.scans);
-  RunInputs in;
+  metrics::RunInputs in;
   in.mode = "still";
   in.truth = &loop.truth;
   in.estimate = &still.estimate_orchard;
   in.gnss = still.gnss;
-  const RunMetrics m = ComputeRunMetrics(in, MetricsOptions{});
+  const metrics::RunMetrics m = metrics::ComputeRunMetrics(in, metrics::MetricsOptions{});
   // Anchored on the truth at its first pose and never moving: its error at each pose is the
   // distance the truth has moved since then.
   const Eigen::Vector3d start =
-      InterpolatePose(loop.truth, still.estimate_orchard.t_s[0]).translation();
+      metrics::InterpolatePose(loop.truth, still.estimate_orchard.t_s[0]).translation();
   double farthest = 0.0;
   for (const double t : still.estimate_orchard.t_s) {
-    farthest = std::max(farthest, (InterpolatePose(loop.truth, t).translation() - start).norm());
+    farthest =
+        std::max(farthest, (metrics::InterpolatePose(loop.truth, t).translation() - start).norm());
   }
   EXPECT_GT(farthest, 1.0);
   EXPECT_NEAR(m.report.ate_anchored.trans_m.max, farthest, 0.02);

@@ -36,7 +36,7 @@ harness::Scenario TinyScenario() {
 }
 
 struct Format {
-  harness::DatasetFormat format;
+  datasets::DatasetFormat format;
   bool zstd;
   const char* name;
 };
@@ -52,20 +52,20 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   ASSERT_GT(loop.modes[0].estimate_orchard.size(), 10u);
 
   const Format param = GetParam();
-  const bool folder = param.format == harness::DatasetFormat::kKitti;
+  const bool folder = param.format == datasets::DatasetFormat::kKitti;
   const std::string dataset =
       glio_test::TempPath(std::string("roundtrip_loop_") + param.name +
                           (folder ? "" : "." + std::string(ToString(param.format))));
   const std::string out = glio_test::TempPath(std::string("roundtrip_out_") + param.name);
   fs::remove_all(dataset);
   fs::remove_all(out);
-  harness::WriteOptions write;
+  datasets::WriteOptions write;
   write.format = param.format;
   write.zstd = param.zstd;
   harness::RecordSummary summary;
   {
-    harness::DatasetWriter writer(
-        dataset, harness::RecordMetadata(scenario, harness::CloudLayout::kVelodyne), write);
+    datasets::DatasetWriter writer(
+        dataset, harness::RecordMetadata(scenario, datasets::CloudLayout::kVelodyne), write);
     summary = harness::RecordScenario(scenario, &writer, {});
   }
   EXPECT_EQ(static_cast<int>(summary.scans), loop.scans);
@@ -93,10 +93,11 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
 
 INSTANTIATE_TEST_SUITE_P(Formats,
                          ReplayRoundTrip,
-                         ::testing::Values(Format{harness::DatasetFormat::kBag, false, "bag"},
-                                           Format{harness::DatasetFormat::kMcap, false, "mcap"},
-                                           Format{harness::DatasetFormat::kMcap, true, "mcap_zstd"},
-                                           Format{harness::DatasetFormat::kKitti, false, "kitti"}),
+                         ::testing::Values(Format{datasets::DatasetFormat::kBag, false, "bag"},
+                                           Format{datasets::DatasetFormat::kMcap, false, "mcap"},
+                                           Format{datasets::DatasetFormat::kMcap, true,
+                                                  "mcap_zstd"},
+                                           Format{datasets::DatasetFormat::kKitti, false, "kitti"}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace

@@ -10,7 +10,7 @@
 
 using glio::units::kPi;
 
-namespace harness {
+namespace metrics {
 namespace {
 
 Trajectory Make(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p) {
@@ -269,4 +269,4 @@ TEST(MetricsEvaluate, TooFewMatchesIsAnError) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace metrics

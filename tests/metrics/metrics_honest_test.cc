@@ -11,7 +11,7 @@
 using glio::units::kDegToRad;
 using glio::units::kPi;
 
-namespace harness {
+namespace metrics {
 namespace {
 
 Eigen::Quaterniond Yaw(double rad) {
@@ -239,4 +239,4 @@ TEST(MetricsHonest, ReportJsonKeepsTheNewBlocks) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace metrics

@@ -6,7 +6,7 @@
 
 #include "metrics/metrics.h"
 
-namespace harness {
+namespace metrics {
 namespace {
 
 // Three straight lanes along x from 0 to 50 m at y = 0, 3.5, 7.
@@ -193,4 +193,4 @@ TEST(MetricsRun, ComputeRunMetricsFillsEveryBlockAndErrorRows) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace metrics

@@ -22,18 +22,18 @@ void WriteText(const std::string& path, const std::string& text) {
 }
 
 TEST(Replay, FeedsEveryMessageOfTheRecordingToTheCore) {
-  const harness::SensorLog log = glio_test::SyntheticLog(2.0, 600, 3);
+  const datasets::SensorLog log = glio_test::SyntheticLog(2.0, 600, 3);
   const std::string dataset = glio_test::TempPath("replay_synthetic_kitti");
   fs::remove_all(dataset);
-  harness::WriteOptions write;
-  write.format = harness::DatasetFormat::kKitti;
-  harness::WriteDataset(dataset, log, write);
+  datasets::WriteOptions write;
+  write.format = datasets::DatasetFormat::kKitti;
+  datasets::WriteDataset(dataset, log, write);
 
   replay::ReplayOptions options;
   options.dataset = dataset;
   const replay::ReplayResult result = replay::RunReplay(options, fusion::Config{});
   std::size_t scans = 0, imu = 0, gnss = 0;
-  for (const harness::SensorMessage& m : log.messages) {
+  for (const feed::SensorMessage& m : log.messages) {
     scans += std::holds_alternative<fusion::PointCloud>(m) ? 1 : 0;
     imu += std::holds_alternative<fusion::ImuSample>(m) ? 1 : 0;
     gnss += std::holds_alternative<fusion::GnssFix>(m) ? 1 : 0;
