@@ -1,4 +1,4 @@
-// Grass-layer returns and the merging of sub-ray echoes.
+// Grass-layer returns, the merging of sub-ray echoes and the surfaces' reflectivity.
 #include "sim/lidar_returns.h"
 
 #include <algorithm>
@@ -13,7 +13,32 @@ constexpr double kMaxGrassChord_m = 20.0;  // grazing rays
 constexpr double kGrassStep_m = 0.1;       // resolution of the strip edges along a chord
 constexpr int kMaxGrassPieces = 64;
 
+// Diffuse reflectivity at 905 nm, used for the intensity channel (leaves are bright in the NIR).
+constexpr float kReflectivityGround = 0.25f;
+constexpr float kReflectivityTrunk = 0.35f;
+constexpr float kReflectivityCanopy = 0.5f;
+// Assumptions: grass is green leaves like the canopy; branches and structures (wooden posts)
+// reflect like the trunks.
+constexpr float kReflectivityGrass = 0.5f;
+
 }  // namespace
+
+float SurfaceReflectivity(unsigned geom_id) {
+  switch (EmbreeScene::SurfaceOf(geom_id)) {
+    case EmbreeScene::Surface::kGround:
+      return kReflectivityGround;
+    case EmbreeScene::Surface::kTrunk:
+      return kReflectivityTrunk;
+    case EmbreeScene::Surface::kCanopy:
+      return kReflectivityCanopy;
+    case EmbreeScene::Surface::kGrass:
+      return kReflectivityGrass;
+    case EmbreeScene::Surface::kBranch:
+    case EmbreeScene::Surface::kStructure:
+      return kReflectivityTrunk;
+  }
+  return kReflectivityGround;
+}
 
 float GrassRange(const EmbreeScene& scene,
                  const Eigen::Vector3f& origin,

@@ -1,6 +1,6 @@
 // Returns of the LiDAR from the leaf media (internal to SimulateSweep): the grass layer above a
-// ground hit, and the merging of a beam footprint's two sub-ray echoes into the detector's
-// single return (mixed returns at crown edges).
+// ground hit, the merging of a beam footprint's two sub-ray echoes into the detector's single
+// return (mixed returns at crown edges), and the reflectivity behind a return's intensity.
 #pragma once
 
 #include <Eigen/Core>
@@ -38,5 +38,9 @@ struct Echo {
 // §7.1.1: returns closer than about 1 m are not resolved); farther apart, the nearer one is the
 // stronger (received power falls as 1 / r^2) and is reported. A missing echo leaves the other.
 Echo MergeEchoes(const Echo& primary, const Echo& secondary, float separation_m);
+
+// Diffuse reflectivity at 905 nm of the surface of an Embree geometry (EmbreeScene::SurfaceOf),
+// in [0, 1]: the intensity channel is proportional to it and to the incidence cosine.
+float SurfaceReflectivity(unsigned geom_id);
 
 }  // namespace sim

@@ -30,31 +30,8 @@ using sweep_streams::kFoliageSalt;
 using sweep_streams::kMixedSalt;
 using sweep_streams::SplitMix64;
 
-// Diffuse reflectivity at 905 nm, used for the intensity channel (leaves are bright in the NIR).
-constexpr float kReflectivityGround = 0.25f;
-constexpr float kReflectivityTrunk = 0.35f;
-constexpr float kReflectivityCanopy = 0.5f;
-// Assumptions: grass is green leaves like the canopy; branches and structures (wooden posts)
-// reflect like the trunks.
-constexpr float kReflectivityGrass = 0.5f;
+// The intensity channel: the surface's reflectivity (sim/lidar_returns.h) at this scale.
 constexpr float kIntensityScale = 255.0f;
-
-float Reflectivity(unsigned geom_id) {
-  switch (EmbreeScene::SurfaceOf(geom_id)) {
-    case EmbreeScene::Surface::kGround:
-      return kReflectivityGround;
-    case EmbreeScene::Surface::kTrunk:
-      return kReflectivityTrunk;
-    case EmbreeScene::Surface::kCanopy:
-      return kReflectivityCanopy;
-    case EmbreeScene::Surface::kGrass:
-      return kReflectivityGrass;
-    case EmbreeScene::Surface::kBranch:
-    case EmbreeScene::Surface::kStructure:
-      return kReflectivityTrunk;
-  }
-  return kReflectivityGround;
-}
 
 // What every block of one sweep shares: the sensor poses at the column starts, the seeds, the
 // scene and the configuration, and the slots the blocks write their hits into.
@@ -262,7 +239,8 @@ class BlockCaster {
         const float range_m = hit_t_[k] + (s_.sigma > 0.0f ? s_.sigma * noise.Normal() : 0.0f);
         if (range_m < s_.min_range || range_m > s_.max_range) continue;
         s_.slot_points[out] = s_.model.ReportedPoint(c, b, range_m, dir_lidar_[k]);
-        s_.slot_intensity[out] = kIntensityScale * Reflectivity(hit_geom_[k]) * cos_incidence_[k];
+        s_.slot_intensity[out] =
+            kIntensityScale * SurfaceReflectivity(hit_geom_[k]) * cos_incidence_[k];
         s_.slot_ring[out] = static_cast<std::uint16_t>(b);
         ++out;
       }
