@@ -44,7 +44,7 @@ struct RpeBlock {
 
 // RPE translation errors over one path length (rpg_trajectory_evaluation's box plots): the
 // quartiles of |translation error| of the pose pairs `length_m` apart along the estimate's path
-// (evo's pair choice, harness/metrics_rpe.h).
+// (evo's pair choice, metrics/metrics_rpe.h).
 // JSON: {"length_m", "n", "min", "q1", "median", "q3", "max"}.
 struct RpeSegment {
   double length_m = 0.0;
@@ -59,7 +59,7 @@ struct KittiBlock {
   int segments = 0;
 };
 
-// How well the matched positions determined the alignment's rotation (harness/metrics_align.h).
+// How well the matched positions determined the alignment's rotation (metrics/metrics_align.h).
 // JSON: {"singular_values", "spread_ratio", "ill_conditioned", "warning"}.
 struct AlignmentBlock {
   std::vector<double> singular_values;  // of the alignment's cross-covariance, m^2, descending

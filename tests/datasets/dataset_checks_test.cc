@@ -1,4 +1,4 @@
-// Tests harness/dataset_checks and the readers' use of it: physically impossible recorded data
+// Tests datasets/dataset_checks and the readers' use of it: physically impossible recorded data
 // (far beyond any sensor's range, non-finite, a non-rotation, a latitude of 95 deg) is dropped
 // and counted or rejects the dataset naming file, line and field; times.txt lines are data, not
 // headers; a FIFO in place of a scan file is refused instead of blocking.

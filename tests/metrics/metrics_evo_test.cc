@@ -1,4 +1,4 @@
-// Tests harness/metrics_{associate,align,ate,rpe,kitti,stats}: hand-computed cases of evo's and
+// Tests metrics/metrics_{associate,align,ate,rpe,kitti,stats}: hand-computed cases of evo's and
 // the KITTI devkit's conventions, and properties (alignment invariance, q vs -q, sim3 scale).
 #include <gtest/gtest.h>
 

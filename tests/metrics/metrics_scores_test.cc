@@ -1,4 +1,4 @@
-// Tests harness/metrics_rows and metrics_outages: lane membership, row-switch events, lateral
+// Tests metrics/metrics_rows and metrics_outages: lane membership, row-switch events, lateral
 // error, outage detection, recovery time, drift, GNSS counts and the ComputeRunMetrics rows.
 #include <gtest/gtest.h>
 
