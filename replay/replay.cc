@@ -4,21 +4,20 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <variant>
 
-#include "common/units.h"
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "metrics/metrics.h"
 #include "reports/git_commit.h"
 #include "reports/run_folder.h"
-
-using glio::units::kDegToRad;
 
 namespace replay {
 namespace {
@@ -29,61 +28,7 @@ double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-fusion::Extrinsics Make(const Eigen::Isometry3d& T_body_lidar,
-                        const Eigen::Isometry3d& T_body_imu,
-                        const Eigen::Isometry3d& T_body_antenna) {
-  fusion::Extrinsics e;
-  e.T_body_lidar = T_body_lidar;
-  e.T_body_imu = T_body_imu;
-  e.T_body_antenna = T_body_antenna;
-  return e;
-}
-
 }  // namespace
-
-std::vector<DatasetPreset> DatasetPresets() {
-  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-  return {
-      // NCLT (Carlevaris-Bianco et al., IJRR 2016): body frame x forward, y right, z down.
-      // x_body_vel = [0.002, -0.004, -0.957 m, 0.807, 0.166, -90.703 deg] from the dataset's
-      // sample script project_vel_to_cam.py; the MS25 IMU is taken at the body origin; the
-      // GPS antenna offset is not published with the sample code (body origin). Topics: the
-      // names of the usual NCLT-to-bag conversions.
-      {"nclt", "/velodyne_points", "/imu/data", "/navsat/fix",
-       Make(fusion::MakePose({0.002, -0.004, -0.957}, 0.807 * kDegToRad, 0.166 * kDegToRad,
-                             -90.703 * kDegToRad),
-            I, I),
-       10.0, "NCLT project_vel_to_cam.py (x_body_vel); topics of NCLT bag conversions"},
-      // UrbanNav HK (Hsu et al., NAVIGATION 2023), 2020-03-14-16-45-35.bag: body = Xsens IMU;
-      // CENTER_LiDAR_T_IMU translation (0, 0, 0.28) and ANTENNA_T_IMU (0, 0.86, -0.31) from the
-      // dataset's extrinsic.yaml (same vehicle, HK Medium-Urban-1 file); topics from its README
-      // (the 2020-03-14 bag has no NavSatFix: GNSS is RINEX; /ublox_node/fix is the 2019 name).
-      {"urbannav", "/velodyne_points", "/imu/data", "/ublox_node/fix",
-       Make(fusion::MakePose({0.0, 0.0, 0.28}, 0, 0, 0), I,
-            fusion::MakePose({0.0, 0.86, -0.31}, 0, 0, 0)),
-       10.0, "IPNL-POLYU/UrbanNavDataset README and UrbanNav-HK-*/extrinsic.yaml"},
-      // M2DGR (Yin et al., RA-L 2022), gate_01: body = Handsfree IMU; LiDAR (VLP-32C) at
-      // (0.27255, -0.00053, 0.17954) with identity rotation (the authors' LIO-SAM params,
-      // "lidar -> IMU"); u-blox antenna at T_lidar_gnss (-0.09825, 0.00582, 0.72673).
-      {"m2dgr", "/velodyne_points", "/handsfree/imu", "/ublox/fix",
-       Make(fusion::MakePose({0.27255, -0.00053, 0.17954}, 0, 0, 0), I,
-            fusion::MakePose({0.27255 - 0.09825, -0.00053 + 0.00582, 0.17954 + 0.72673}, 0, 0, 0)),
-       10.0, "SJTU-ViSYS/M2DGR calibration_results.txt, sjtuyinjie/toolkit liosam/params.yaml"},
-      // The paper's OrchardSet robot (Table 1) and `glio record` defaults.
-      {"orchard", "/points", "/imu/data", "/gnss/fix", fusion::Extrinsics{}, 10.0,
-       "Sun et al., Remote Sensing 2024, Table 1"},
-  };
-}
-
-bool FindDatasetPreset(const std::string& name, DatasetPreset* preset) {
-  for (const DatasetPreset& p : DatasetPresets()) {
-    if (name == p.name) {
-      *preset = p;
-      return true;
-    }
-  }
-  return false;
-}
 
 ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& config) {
   const Clock::time_point t0 = Clock::now();
@@ -138,77 +83,6 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
   result.data_s = last_t > first_t ? last_t - first_t : 0.0;
   result.total_s = Since(t0);
   return result;
-}
-
-reports::Trajectory ReadGroundTruthFile(const std::string& path,
-                                        const std::vector<double>& scan_stamps_s,
-                                        const Eigen::Isometry3d& T_body_lidar) {
-  std::ifstream in(path);
-  if (!in) throw glio::InputError(fmt::format("--gt {}: cannot open the file", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  // The column count of the first data line decides: 8 TUM, 12 KITTI.
-  std::istringstream lines(text.str());
-  std::string line;
-  std::size_t columns = 0;
-  while (std::getline(lines, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream cells(line);
-    std::string cell;
-    while (cells >> cell) ++columns;
-    if (columns > 0) break;
-  }
-  if (columns == 8) {
-    try {
-      return reports::ParseTum(text.str(), path);
-    } catch (const glio::InputError& e) {
-      throw glio::InputError(fmt::format("--gt {}", e.what()));
-    }
-  }
-  if (columns != 12) {
-    throw glio::InputError(
-        fmt::format("--gt {}: expected TUM (8 columns: t x y z qx qy qz qw) or "
-                    "KITTI (12 numbers: 3x4 row major), got {} column(s)",
-                    path, columns));
-  }
-  reports::Trajectory out;
-  std::istringstream rows(text.str());
-  int number = 0;
-  std::size_t scan = 0;
-  while (std::getline(rows, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream cells(line);
-    std::vector<double> v;
-    std::string cell;
-    while (cells >> cell) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) {
-        throw glio::InputError(
-            fmt::format("--gt {}:{}: expected a finite number, got '{}'", path, number, cell));
-      }
-      v.push_back(x);
-    }
-    if (v.size() != 12) {
-      throw glio::InputError(fmt::format("--gt {}:{}: expected 12 numbers (KITTI 3x4), got {}",
-                                         path, number, v.size()));
-    }
-    if (scan >= scan_stamps_s.size()) {
-      throw glio::InputError(fmt::format("--gt {}:{}: more KITTI poses than the dataset's {} scans",
-                                         path, number, scan_stamps_s.size()));
-    }
-    Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
-    for (int k = 0; k < 12; ++k) P.matrix()(k / 4, k % 4) = v[static_cast<std::size_t>(k)];
-    const Eigen::Isometry3d T = T_body_lidar * P * T_body_lidar.inverse();
-    out.Push(scan_stamps_s[scan++], T.translation(), Eigen::Quaterniond(T.linear()));
-  }
-  if (scan != scan_stamps_s.size()) {
-    throw glio::InputError(
-        fmt::format("--gt {}: {} KITTI poses for {} scans (one per scan expected)", path, scan,
-                    scan_stamps_s.size()));
-  }
-  return out;
 }
 
 namespace {

@@ -35,7 +35,7 @@ struct DatasetPreset {
   const char* source;  // where the values come from
 };
 
-// nclt, urbannav, m2dgr, orchard; see replay.cc for the sources.
+// nclt, urbannav, m2dgr, orchard; see replay_presets.cc for the sources.
 std::vector<DatasetPreset> DatasetPresets();
 // False when `name` is not a preset.
 bool FindDatasetPreset(const std::string& name, DatasetPreset* preset);
