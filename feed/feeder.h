@@ -1,7 +1,7 @@
 // The feeder: hands the sensor-message stream, in its order and without look-ahead, to one or
 // more estimators, timing every call and recording every GNSS fix offered with the core's health
 // decision. The stream's source does not matter: the simulation loop (harness/loop.h) pushes
-// sim::Next's sensor messages, a replay (harness/replay.h) the dataset reader's, so a recording
+// sim::Next's sensor messages, a replay (replay/replay.h) the dataset reader's, so a recording
 // replayed is fed exactly as the loop fed it. Needs no simulator and no dataset format.
 //
 //   feed::Feeder feeder;
@@ -26,7 +26,7 @@ using FaultObserver = std::function<void(
 // One estimator the feeder serves and where it records what it saw.
 struct FeedTarget {
   Estimator* estimator = nullptr;
-  std::vector<harness::GnssEpochRecord>* gnss = nullptr;  // every fix offered, in order
+  std::vector<metrics::GnssEpochRecord>* gnss = nullptr;  // every fix offered, in order
   double* fusion_wall_s = nullptr;                        // wall time inside the estimator
   // Set for a GLIO core whose counters are tallied (injected faults); empty: counters unread.
   FaultObserver observe_faults;

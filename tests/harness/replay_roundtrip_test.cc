@@ -9,8 +9,8 @@
 
 #include "harness/dataset_record.h"
 #include "harness/loop.h"
-#include "harness/replay.h"
 #include "harness/scenario_loader.h"
+#include "replay/replay.h"
 #include "reports/tum_io.h"
 #include "tests/datasets/compare.h"
 
@@ -36,7 +36,7 @@ harness::Scenario TinyScenario() {
 }
 
 struct Format {
-  harness::DatasetFormat format;
+  datasets::DatasetFormat format;
   bool zstd;
   const char* name;
 };
@@ -52,32 +52,32 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   ASSERT_GT(loop.modes[0].estimate_orchard.size(), 10u);
 
   const Format param = GetParam();
-  const bool folder = param.format == harness::DatasetFormat::kKitti;
+  const bool folder = param.format == datasets::DatasetFormat::kKitti;
   const std::string dataset =
       glio_test::TempPath(std::string("roundtrip_loop_") + param.name +
                           (folder ? "" : "." + std::string(ToString(param.format))));
   const std::string out = glio_test::TempPath(std::string("roundtrip_out_") + param.name);
   fs::remove_all(dataset);
   fs::remove_all(out);
-  harness::WriteOptions write;
+  datasets::WriteOptions write;
   write.format = param.format;
   write.zstd = param.zstd;
   harness::RecordSummary summary;
   {
-    harness::DatasetWriter writer(
-        dataset, harness::RecordMetadata(scenario, harness::CloudLayout::kVelodyne), write);
+    datasets::DatasetWriter writer(
+        dataset, harness::RecordMetadata(scenario, datasets::CloudLayout::kVelodyne), write);
     summary = harness::RecordScenario(scenario, &writer, {});
   }
   EXPECT_EQ(static_cast<int>(summary.scans), loop.scans);
 
-  harness::ReplayOptions options;
+  replay::ReplayOptions options;
   options.dataset = dataset;
-  const harness::ReplayResult result = harness::RunReplay(options, scenario.fusion);
+  const replay::ReplayResult result = replay::RunReplay(options, scenario.fusion);
   EXPECT_EQ(static_cast<int>(result.read.num_scans), loop.scans);
   EXPECT_EQ(static_cast<int>(result.read.num_imu), loop.imu_messages);
   EXPECT_TRUE(result.read.warnings.empty()) << result.read.warnings.front();
-  const harness::ReplayScore score =
-      harness::WriteReplayFolder(out, options, scenario.fusion, result, result.truth);
+  const replay::ReplayScore score =
+      replay::WriteReplayFolder(out, options, scenario.fusion, result, result.truth);
   EXPECT_TRUE(score.anchored);
   EXPECT_EQ(ReadText(out + "/est.tum"), reports::FormatTum(loop.modes[0].estimate_orchard));
   EXPECT_EQ(ReadText(out + "/gt.tum"), reports::FormatTum(loop.truth));
@@ -93,10 +93,11 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
 
 INSTANTIATE_TEST_SUITE_P(Formats,
                          ReplayRoundTrip,
-                         ::testing::Values(Format{harness::DatasetFormat::kBag, false, "bag"},
-                                           Format{harness::DatasetFormat::kMcap, false, "mcap"},
-                                           Format{harness::DatasetFormat::kMcap, true, "mcap_zstd"},
-                                           Format{harness::DatasetFormat::kKitti, false, "kitti"}),
+                         ::testing::Values(Format{datasets::DatasetFormat::kBag, false, "bag"},
+                                           Format{datasets::DatasetFormat::kMcap, false, "mcap"},
+                                           Format{datasets::DatasetFormat::kMcap, true,
+                                                  "mcap_zstd"},
+                                           Format{datasets::DatasetFormat::kKitti, false, "kitti"}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Tests harness/metrics_{associate,align,ate,rpe,kitti,stats}: hand-computed cases of evo's and
+// Tests metrics/metrics_{associate,align,ate,rpe,kitti,stats}: hand-computed cases of evo's and
 // the KITTI devkit's conventions, and properties (alignment invariance, q vs -q, sim3 scale).
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 using glio::units::kPi;
 
-namespace harness {
+namespace metrics {
 namespace {
 
 Trajectory Make(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p) {
@@ -269,4 +269,4 @@ TEST(MetricsEvaluate, TooFewMatchesIsAnError) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace metrics

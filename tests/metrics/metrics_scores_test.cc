@@ -1,4 +1,4 @@
-// Tests harness/metrics_rows and metrics_outages: lane membership, row-switch events, lateral
+// Tests metrics/metrics_rows and metrics_outages: lane membership, row-switch events, lateral
 // error, outage detection, recovery time, drift, GNSS counts and the ComputeRunMetrics rows.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "metrics/metrics.h"
 
-namespace harness {
+namespace metrics {
 namespace {
 
 // Three straight lanes along x from 0 to 50 m at y = 0, 3.5, 7.
@@ -193,4 +193,4 @@ TEST(MetricsRun, ComputeRunMetricsFillsEveryBlockAndErrorRows) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace metrics
