@@ -125,11 +125,11 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
   H->col(kPsiG) = YawDerivative(Rg * q);
   H->block<3, 3>(0, kTc) = Rg;
   H->col(kPsiC) = Rg * YawDerivative(Rc * in_c);
-  // The track's rotation D: its Jacobian taken as a left perturbation (axis x D b) at the current
-  // D, exact at D = I and off by second order for the small angles of a calibration error.
+  // The track's yaw: its Jacobian taken as a left perturbation (z x D b) at the current D, exact
+  // at D = I and off by second order for the small angles of a calibration error.
   H->col(kPsiE) = Rg * Rc * YawDerivative(body_turned);
-  H->col(kTilt) = Rg * Rc * Eigen::Vector3d::UnitX().cross(body_turned);
-  H->col(kTilt + 1) = Rg * Rc * Eigen::Vector3d::UnitY().cross(body_turned);
+  // The tilt's columns stay 0: the fixes' height does not enter the track's roll and pitch
+  // (gnss_filter.h), only the straight windows' climb does.
   H->block<3, 3>(0, kB).setIdentity();
   H->col(kL) = -v_w;
   return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(kB) - v_w * x_(kL);
@@ -218,27 +218,34 @@ GnssDecision GnssFilter::Update(double t_s,
   return GnssDecision::kAccepted;
 }
 
-bool GnssFilter::UpdateCourse(double crab_rad) {
-  // Scalar update of the non-holonomic constraint: crab = -psi_e + n, n the vehicle's crab over
-  // the window (gnss_filter.h). Its chi^2 gate drops a window with a real sideslip or an
-  // unmodelled manoeuvre (a reversal) instead of turning the track by it.
-  if (!initialized_ || !std::isfinite(crab_rad)) return false;
-  const double r = config_.course_sigma_rad * config_.course_sigma_rad;
-  const double y = crab_rad + x_(kPsiE);
-  const double s = P_(kPsiE, kPsiE) + r;
-  if (!(s > 0.0) || y * y / s > config_.course_gate_chi2) {
-    ++course_rejected_;
-    return false;
-  }
-  // H = -e_psi_e: K = -P e / s; Joseph form with the scalar noise r.
-  const Vec K = -P_.col(kPsiE) / s;
+bool GnssFilter::ScalarUpdate(const Vec& h, double y, double r) {
+  const double s = h.dot(P_ * h) + r;
+  if (!(s > 0.0) || !std::isfinite(y) || y * y / s > config_.course_gate_chi2) return false;
+  // Joseph form with the scalar noise r.
+  const Vec K = P_ * h / s;
   x_ += K * y;
-  Mat I_KH = Mat::Identity();
-  I_KH.col(kPsiE) += K;
+  const Mat I_KH = Mat::Identity() - K * h.transpose();
   P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
-  ++course_updates_;
   return true;
+}
+
+bool GnssFilter::UpdateCourse(const CourseSample& c) {
+  // The non-holonomic constraint of a straight window (gnss_filter.h): crab = -psi_e + n and
+  // climb = -(sin h roll - cos h pitch) + n, n the vehicle's own crab and climb over the window.
+  // The chi^2 gates drop a window with a real sideslip or an unmodelled manoeuvre (a reversal)
+  // instead of turning the track by it.
+  if (!initialized_) return false;
+  const double r = config_.course_sigma_rad * config_.course_sigma_rad;
+  Vec h = Vec::Zero();
+  h(kPsiE) = -1.0;
+  const bool crab_ok = ScalarUpdate(h, c.crab_rad - h.dot(x_), r);
+  (crab_ok ? course_updates_ : course_rejected_)++;
+  h.setZero();
+  h(kTilt) = -std::sin(c.heading_rad);
+  h(kTilt + 1) = std::cos(c.heading_rad);
+  if (!ScalarUpdate(h, c.climb_rad - h.dot(x_), r)) ++course_rejected_;
+  return crab_ok;
 }
 
 void GnssFilter::Realign(const Eigen::Vector3d& y) {
@@ -279,34 +286,41 @@ Eigen::Matrix3d GnssFilter::TrackRotation() const {
       .toRotationMatrix();
 }
 
+void CourseWindow::Start(const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& forward,
+                         double heading_rad) {
+  started_ = true;
+  p0_ = p;
+  h0_ = heading_rad;
+  dh_min_ = dh_max_ = 0.0;
+  forward_sum_ = forward;
+}
+
 bool CourseWindow::Add(const GnssFilterConfig& config,
-                       const Eigen::Vector2d& p,
-                       double heading_rad,
-                       double* crab_rad) {
+                       const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& forward,
+                       CourseSample* sample) {
   const auto wrap = [](double a) { return std::remainder(a, 2.0 * glio::units::kPi); };
-  const Eigen::Vector2d u(std::cos(heading_rad), std::sin(heading_rad));
-  const double dh = started_ ? wrap(heading_rad - h0_) : 0.0;
+  const double heading = std::atan2(forward.y(), forward.x());
+  const double dh = started_ ? wrap(heading - h0_) : 0.0;
   dh_min_ = std::min(dh_min_, dh);
   dh_max_ = std::max(dh_max_, dh);
   if (!started_ || dh_max_ - dh_min_ > config.course_max_turn_rad) {
     // A new window here: the first sample, or the window turned (its crab would be the lever's).
-    started_ = true;
-    p0_ = p;
-    h0_ = heading_rad;
-    dh_min_ = dh_max_ = 0.0;
-    heading_sum_ = u;
+    Start(p, forward, heading);
     return false;
   }
-  heading_sum_ += u;
-  const Eigen::Vector2d d = p - p0_;
-  if (d.norm() < config.course_window_m) return false;
-  // Course of the chord against the mean heading of the window's samples (once per sweep, at a
+  forward_sum_ += forward;
+  const Eigen::Vector3d d = p - p0_;
+  const double horizontal = d.head<2>().norm();
+  if (horizontal < config.course_window_m) return false;
+  // The chord against the mean forward axis of the window's samples (once per sweep, at a
   // steady speed about evenly spaced along it); the next window starts here.
-  *crab_rad = wrap(std::atan2(d.y(), d.x()) - std::atan2(heading_sum_.y(), heading_sum_.x()));
-  p0_ = p;
-  h0_ = heading_rad;
-  dh_min_ = dh_max_ = 0.0;
-  heading_sum_ = u;
+  const Eigen::Vector3d& f = forward_sum_;
+  sample->heading_rad = std::atan2(f.y(), f.x());
+  sample->crab_rad = wrap(std::atan2(d.y(), d.x()) - sample->heading_rad);
+  sample->climb_rad = std::atan2(d.z(), horizontal) - std::atan2(f.z(), f.head<2>().norm());
+  Start(p, forward, heading);
   return true;
 }
 

@@ -30,8 +30,13 @@
 //     heading as well), and fixes alone cannot tell psi_e from psi_g: both turn the track.
 //   - the track's roll and pitch (constant): the same conjugation by the mount's roll and pitch
 //     error tilts the track (field preset: -0.3 deg pitch sank it 0.5 m over 100 m, lio and
-//     glio alike). Both frames are levelled by gravity, so unlike the yaw the fixes' height
-//     observes it directly. With psi_e they make the track's rotation D = Rx Ry Rz(psi_e).
+//     glio alike). The vertical half of the non-holonomic constraint observes it: the track's
+//     slope over a straight window against the body's pitch (levelled by gravity). The fixes'
+//     height does not enter it: under canopy it is off by twice the horizontal error for tens
+//     of seconds (float, single) and sees the roll only over the few metres the track spans
+//     across the rows (with it, the standard orchard's float fixes gave the track a false
+//     0.14 deg roll, its rotation ATE 0.02 -> 0.15 deg, seed 1). With psi_e they make the
+//     track's rotation D = Rx Ry Rz(psi_e).
 // Measurement (antenna, W through the initial alignment): z = R(psi_g) q + t_g + b - v L + n,
 // q = R(psi_c) (D p_O + l_O) + t_c, p_O the odometry's body position, l_O the lever arm
 // R_O t_body_antenna, n white with the fix's white variance times an adaptive factor.
@@ -93,12 +98,15 @@ struct GnssFilterConfig {
   // over a window of length d turning by dh (rigid-body kinematics): with l <= 1 m (an
   // assumption: the body origin within a small orchard vehicle's length of its axle), 5 m and
   // 1 deg bound it by 0.2 deg, taken as the 1-sigma (the tyres' sideslip on a straight, level
-  // row is far smaller: Dissanayake et al. 2001).
+  // row is far smaller: Dissanayake et al. 2001). The same 1-sigma for the climb: the chassis
+  // pitch follows the ground averaged over its wheelbase, so the window's mean pitch differs
+  // from its chord's slope by the end pitches' difference times wheelbase / d (an assumption:
+  // pitch excursions within 1 deg, a wheelbase within a fifth of the window).
   double course_window_m = 5.0;
   double course_max_turn_rad = 1.0 * glio::units::kDegToRad;
   double course_sigma_rad = 0.2 * glio::units::kDegToRad;
   double course_gate_chi2 = 10.83;  // chi^2(1 DoF) at 99.9 %
-  double gate_chi2 = 16.27;  // chi^2(3 DoF) at 99.9 %
+  double gate_chi2 = 16.27;         // chi^2(3 DoF) at 99.9 %
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;
@@ -110,24 +118,33 @@ struct GnssFilterConfig {
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
 const char* ToString(GnssDecision d);
 
+// What a straight window of the odometry's body track says (rad): its course minus its mean
+// heading (crab) and its slope minus its mean pitch (climb), the window's mean heading.
+struct CourseSample {
+  double crab_rad = 0.0;
+  double climb_rad = 0.0;
+  double heading_rad = 0.0;
+};
+
 // Straight windows of the odometry's body track for GnssFilter::UpdateCourse: fed the body's
-// horizontal position and heading (odometry frame) once per sweep, it returns true and the
-// window's course minus its mean heading (rad) when the body has moved course_window_m with the
-// heading within course_max_turn_rad; a window that turns more starts again.
+// position and forward axis (x; odometry frame) once per sweep, it returns true and the window's
+// CourseSample when the body has moved course_window_m horizontally with the heading within
+// course_max_turn_rad; a window that turns more starts again.
 class CourseWindow {
  public:
   bool Add(const GnssFilterConfig& config,
-           const Eigen::Vector2d& p_odom_m,
-           double heading_rad,
-           double* crab_rad);
+           const Eigen::Vector3d& p_odom_m,
+           const Eigen::Vector3d& forward_odom,
+           CourseSample* sample);
 
  private:
+  void Start(const Eigen::Vector3d& p, const Eigen::Vector3d& forward, double heading_rad);
   bool started_ = false;
-  Eigen::Vector2d p0_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
   double h0_ = 0.0;
   double dh_min_ = 0.0;
   double dh_max_ = 0.0;
-  Eigen::Vector2d heading_sum_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d forward_sum_ = Eigen::Vector3d::Zero();
 };
 
 class GnssFilter {
@@ -156,9 +173,10 @@ class GnssFilter {
                       double sigma_m,
                       const Eigen::Matrix3d& reg_cov,
                       const Eigen::Vector3d& lever_odom = Eigen::Vector3d::Zero());
-  // The non-holonomic constraint of a straight window (CourseWindow): the odometry track's
-  // course minus its heading, rad, = -psi_e + crab. False: rejected by its chi^2 gate.
-  bool UpdateCourse(double crab_rad);
+  // The non-holonomic constraint of a straight window (CourseWindow): crab = -psi_e + n, and
+  // climb = -(sin h roll - cos h pitch) of the track + n (h the heading). Each passes its own
+  // chi^2 gate; true if the crab did.
+  bool UpdateCourse(const CourseSample& sample);
 
   // C: odometry frame -> W (without psi_e).
   Eigen::Isometry3d Correction() const;
@@ -192,6 +210,8 @@ class GnssFilter {
   void Adapt(GnssStatus status, double nis);
   void AdaptDrift(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& S);
   void Realign(const Eigen::Vector3d& innovation);
+  // A scalar measurement y = h x + n, var r (y: the innovation), chi^2(1)-gated.
+  bool ScalarUpdate(const Vec& h, double innovation, double r);
   // D: Rx(roll) Ry(pitch) Rz(psi_e) of the track.
   Eigen::Matrix3d TrackRotation() const;
 

@@ -152,7 +152,7 @@ struct GnssCounters {
   double track_yaw_deg = 0.0;     // gnss_filter.h: the estimated track yaw psi_e (last)
   double track_roll_deg = 0.0;    // gnss_filter.h: the estimated track roll and pitch (last)
   double track_pitch_deg = 0.0;
-  int restarts = 0;               // mode gnss: restarts from the fixes after losing them
+  int restarts = 0;  // mode gnss: restarts from the fixes after losing them
 };
 
 // What AddGnss did with a fix.

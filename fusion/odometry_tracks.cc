@@ -87,10 +87,10 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     if (!InSweep(f, t_prev, t_end)) continue;
     const NavState at = trajectory_.At(f.t_s);
     const Eigen::Isometry3d T_wb = correction * at.T_world_body();
-    const GnssDecision d = filter_.Update(
-        f.t_s, filter_T_world_enu0_ * f.p_enu_antenna, T_wb * lever,
-        correction.linear() * at.v_world_body, f.status, f.sigma_m, reg_cov_.topLeftCorner<3, 3>(),
-        T_wb.linear() * lever);
+    const GnssDecision d =
+        filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna, T_wb * lever,
+                       correction.linear() * at.v_world_body, f.status, f.sigma_m,
+                       reg_cov_.topLeftCorner<3, 3>(), T_wb.linear() * lever);
     rec->gnss_nis = filter_.last_nis();
     gnss_counts_.realignments = filter_.realignments();
     gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
@@ -113,10 +113,9 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   // The track's yaw against the heading (gnss_filter.h): the sweep's body pose in the odometry
   // frame into the straight-window constraint.
   const Eigen::Isometry3d T_ob = observer_.nav.T_world_body();
-  double crab = 0.0;
-  if (course_window_.Add(filter_.config(), T_ob.translation().head<2>(),
-                         std::atan2(T_ob.linear()(1, 0), T_ob.linear()(0, 0)), &crab)) {
-    filter_.UpdateCourse(crab);
+  CourseSample sample;
+  if (course_window_.Add(filter_.config(), T_ob.translation(), T_ob.linear().col(0), &sample)) {
+    filter_.UpdateCourse(sample);
   }
   gnss_counts_.course_updates = filter_.course_updates();
   gnss_counts_.course_rejected = filter_.course_rejected();

@@ -259,12 +259,12 @@ struct MountYawDrive {
       const Eigen::Vector3d body(t, 0.0, 0.0);  // truth; heading 0 in truth and odometry
       const Eigen::Vector3d p_odom = Turned(body) + lever;
       const Eigen::Vector3d z = Turned(body + lever);
-      filter.Update(t, z, p_odom, Turned(Eigen::Vector3d(1.0, 0.0, 0.0)), GnssStatus::kFixed,
-                    0.02, kRegCov, lever);
+      filter.Update(t, z, p_odom, Turned(Eigen::Vector3d(1.0, 0.0, 0.0)), GnssStatus::kFixed, 0.02,
+                    kRegCov, lever);
       if (std::fmod(t + 1e-6, 5.0) < 0.1) filter.AddDrift(Drift(0.001, 0.001 * kDegToRad), p_odom);
-      double crab = 0.0;
-      if (course && window.Add(filter.config(), Turned(body).head<2>(), 0.0, &crab)) {
-        course_updates += filter.UpdateCourse(crab) ? 1 : 0;
+      CourseSample sample;
+      if (course && window.Add(filter.config(), Turned(body), Eigen::Vector3d::UnitX(), &sample)) {
+        course_updates += filter.UpdateCourse(sample) ? 1 : 0;
       }
     }
     Eigen::Isometry3d T_odom = Eigen::Isometry3d::Identity();
@@ -309,31 +309,85 @@ TEST(GnssFilter, AHeadingErrorIsCorrectedAsHeadingNotAsTrackYaw) {
   CourseWindow window;
   for (; d.t < 60.0 - 1e-9; d.t += 0.1) {
     const Eigen::Vector3d truth(d.t, 0.0, 0.0);
-    const Eigen::Vector3d odom = c0 + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (truth - c0);
+    const Eigen::Vector3d odom =
+        c0 + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (truth - c0);
     d.filter.Update(d.t, truth, odom, Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02,
                     kRegCov);
-    double crab = 0.0;
-    if (window.Add(d.filter.config(), odom.head<2>(), err, &crab)) d.filter.UpdateCourse(crab);
+    CourseSample sample;
+    const Eigen::Vector3d forward(std::cos(err), std::sin(err), 0.0);
+    if (window.Add(d.filter.config(), odom, forward, &sample)) d.filter.UpdateCourse(sample);
   }
   EXPECT_GT(d.filter.course_updates(), 4);
   EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDegToRad);
   EXPECT_LT(std::abs(d.filter.track_yaw_rad()), 0.05 * kDegToRad);
 }
 
-TEST(CourseWindow, StraightWindowsGiveTheirCrabAndTurningOnesNone) {
+// A straight level drive along x with a keyframe every 5 m and the straight windows fed to the
+// filter; `odom` maps the true body position to the odometry's, `gnss` to the fix.
+template <class Odom, class Gnss>
+void LevelDriveWithWindows(double duration_s, Odom odom, Gnss gnss, GnssFilter* f) {
+  CourseWindow window;
+  for (double t = 0.0; t < duration_s - 1e-9; t += 0.1) {
+    const Eigen::Vector3d truth(t, 0.0, 0.0);
+    f->Update(t, gnss(truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02,
+              kRegCov);
+    if (std::fmod(t + 1e-6, 5.0) < 0.1) f->AddDrift(Drift(0.001, 0.001 * kDegToRad), odom(truth));
+    CourseSample sample;
+    if (window.Add(f->config(), odom(truth), Eigen::Vector3d::UnitX(), &sample)) {
+      f->UpdateCourse(sample);
+    }
+  }
+}
+
+TEST(GnssFilter, TrackPitchIsTakenFromTheClimbNotFromTheFixesHeight) {
+  GnssFilterConfig c;
+  c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
+  // A mount pitch error tilts the odometry's track about its start: driving level along x it
+  // sinks 5 mm per metre (0.3 deg) while the body's pitch stays level.
+  const double err = 0.3 * kDegToRad;
+  auto tilted = [err](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return Eigen::AngleAxisd(err, Eigen::Vector3d::UnitY()) * p;
+  };
+  auto exact = [](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p; };
+  GnssFilter f(c);
+  f.Initialize(0.0);
+  LevelDriveWithWindows(60.0, tilted, exact, &f);
+  EXPECT_NEAR(f.track_tilt_rad().y(), -err, 0.05 * kDegToRad);
+  Eigen::Isometry3d T_odom = Eigen::Isometry3d::Identity();
+  T_odom.translation() = tilted(Eigen::Vector3d(59.9, 0.0, 0.0));
+  EXPECT_GT(std::abs(T_odom.translation().z()), 0.25);
+  EXPECT_LT((f.Output(T_odom).translation() - Eigen::Vector3d(59.9, 0.0, 0.0)).norm(), 0.03);
+
+  // A level odometry and fixes whose height drifts by 5 mm per metre (a slow vertical error
+  // under canopy): the track is not tilted by it.
+  GnssFilter g(c);
+  g.Initialize(0.0);
+  auto sinking = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p - Eigen::Vector3d(0.0, 0.0, 0.005 * p.x());
+  };
+  LevelDriveWithWindows(60.0, exact, sinking, &g);
+  EXPECT_LT(g.track_tilt_rad().norm(), 0.02 * kDegToRad);
+}
+
+TEST(CourseWindow, StraightWindowsGiveTheirCrabAndClimbAndTurningOnesNone) {
   GnssFilterConfig c;
   for (const double crab_deg : {-0.7, 0.0, 0.3, 2.0}) {
     CourseWindow w;
     const double crab = crab_deg * kDegToRad;
-    const double heading = 0.4;  // driving north-east, the track crabbing by `crab`
+    const double climb = -0.5 * crab;  // the track sinking or climbing against a level body
+    const double heading = 0.4;        // driving north-east, the track crabbing by `crab`
+    const Eigen::Vector3d forward(std::cos(heading), std::sin(heading), 0.0);
     int windows = 0;
     for (int k = 0; k <= 120; ++k) {
       const double s = 0.1 * k;
-      const Eigen::Vector2d p = s * Eigen::Vector2d(std::cos(heading + crab), std::sin(heading + crab));
-      double out = 0.0;
-      if (w.Add(c, p, heading, &out)) {
+      const Eigen::Vector3d p(s * std::cos(heading + crab), s * std::sin(heading + crab),
+                              s * std::tan(climb));
+      CourseSample out;
+      if (w.Add(c, p, forward, &out)) {
         ++windows;
-        EXPECT_NEAR(out, crab, 1e-9) << "crab " << crab_deg;
+        EXPECT_NEAR(out.crab_rad, crab, 1e-9) << "crab " << crab_deg;
+        EXPECT_NEAR(out.climb_rad, climb, 1e-9) << "crab " << crab_deg;
+        EXPECT_NEAR(out.heading_rad, heading, 1e-9);
       }
     }
     EXPECT_EQ(windows, 2) << "crab " << crab_deg;  // 12 m: two 5 m windows
@@ -342,10 +396,13 @@ TEST(CourseWindow, StraightWindowsGiveTheirCrabAndTurningOnesNone) {
   CourseWindow w;
   int windows = 0;
   for (int k = 0; k <= 120; ++k) {
-    const double a = 0.5 * 3.14159265358979 * k / 120.0;
-    const double r = 12.0 / (0.5 * 3.14159265358979);
-    double out = 0.0;
-    windows += w.Add(c, Eigen::Vector2d(r * std::sin(a), r * (1.0 - std::cos(a))), a, &out) ? 1 : 0;
+    const double a = 0.5 * glio::units::kPi * k / 120.0;
+    const double r = 12.0 / (0.5 * glio::units::kPi);
+    CourseSample out;
+    windows += w.Add(c, Eigen::Vector3d(r * std::sin(a), r * (1.0 - std::cos(a)), 0.0),
+                     Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), &out)
+                   ? 1
+                   : 0;
   }
   EXPECT_EQ(windows, 0);
 }
@@ -355,9 +412,11 @@ TEST(GnssFilter, CourseGateDropsASideslipWindow) {
   c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
   GnssFilter f(c);
   f.Initialize(0.0);
-  for (int k = 0; k < 20; ++k) EXPECT_TRUE(f.UpdateCourse(0.0));
+  for (int k = 0; k < 20; ++k) EXPECT_TRUE(f.UpdateCourse(CourseSample{}));
   // After 20 windows of no crab psi_e is known to 0.05 deg: a 3 deg crab is a sideslip.
-  EXPECT_FALSE(f.UpdateCourse(3.0 * kDegToRad));
+  CourseSample slip;
+  slip.crab_rad = 3.0 * kDegToRad;
+  EXPECT_FALSE(f.UpdateCourse(slip));
   EXPECT_EQ(f.course_rejected(), 1);
   EXPECT_LT(std::abs(f.track_yaw_rad()), 1e-9);
 }
