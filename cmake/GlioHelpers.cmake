@@ -31,6 +31,11 @@ function(glio_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
+  if(GLIO_SANITIZE)
+    # ASan's typical slowdown is 2x (its documentation), UBSan's adds to it; the CLI tests that
+    # run a whole sweep took 40 s of their 60 s there.
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 3")
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
