@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "app/cli_common.h"
+#include "common/seconds_since.h"
 #include "fusion/extrinsics.h"
 #include "reports/world_map.h"
 #include "reports/world_writer.h"
@@ -58,8 +59,7 @@ void WriteWorld(const WorldArgs& args) {
     written += ", scene.png";
   }
 
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = glio::SecondsSince(start);
   char seconds[32];
   std::snprintf(seconds, sizeof(seconds), "%.1f", wall_s);
   std::cout << "wrote " << (dir / "").string() << "{" << written << "}: " << world.trees.size()

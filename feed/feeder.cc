@@ -4,16 +4,10 @@
 #include <optional>
 #include <utility>
 
+#include "common/seconds_since.h"
+
 namespace feed {
-namespace {
-
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 void Feeder::Add(FeedTarget target) { slots_.push_back({std::move(target)}); }
 
@@ -28,7 +22,7 @@ void Feeder::Call(Slot* slot, double t_s, const Fn& add) {
   if (count) before = core->Faults();
   const Clock::time_point f0 = Clock::now();
   add(estimator);
-  const double dt = SecondsSince(f0);
+  const double dt = glio::SecondsSince(f0);
   if (slot->target.fusion_wall_s != nullptr) *slot->target.fusion_wall_s += dt;
   fusion_s_ += dt;
   if (count) slot->target.observe_faults(t_s, before, core->Faults());

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/input_error.h"
+#include "common/seconds_since.h"
 #include "harness/dataset_record.h"
 #include "harness/subprocess.h"
 #include "metrics/mode_traits.h"
@@ -70,7 +71,7 @@ ExternalResult RunOne(const ExternalEstimator& e,
   const auto t0 = std::chrono::steady_clock::now();
   r.exit_code = RunShellWithLimit(command, (fs::path(dir) / "output.log").string(),
                                   options.time_limit_s, &r.timed_out);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_s = glio::SecondsSince(t0);
   estimate->name = e.name;
   if (r.timed_out) {
     r.failure = fmt::format("killed after its time limit of {:g} s", options.time_limit_s);

@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "common/input_error.h"
+#include "common/seconds_since.h"
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "harness/fault_scores.h"
@@ -24,10 +25,6 @@ namespace harness {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 reports::Trajectory ToTrajectory(const std::vector<fusion::StampedPose>& poses,
                                  const Eigen::Isometry3d& T_frame_world) {
@@ -176,7 +173,7 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
     }
     if (options.on_progress && msg.t_s - last_progress_t >= 0.5) {
       last_progress_t = msg.t_s;
-      options.on_progress(msg.t_s, SecondsSince(t0));
+      options.on_progress(msg.t_s, glio::SecondsSince(t0));
     }
   };
   std::vector<sim::Message> batch;
@@ -199,7 +196,7 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
     FinishCore(result.truth, &c);
     result.modes.push_back(std::move(c.run));
   }
-  result.wall_s = SecondsSince(t0);
+  result.wall_s = glio::SecondsSince(t0);
   result.sim_only_wall_s = result.wall_s - feeder.fusion_s();
   return result;
 }

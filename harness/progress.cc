@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/seconds_since.h"
+
 namespace harness {
 
 namespace {
@@ -25,9 +27,7 @@ Progress::Progress(std::string label, double total, std::string unit, std::FILE*
       start_(std::chrono::steady_clock::now()),
       last_print_(start_) {}
 
-double Progress::ElapsedS() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
+double Progress::ElapsedS() const { return glio::SecondsSince(start_); }
 
 void Progress::Update(double done, const std::string& extra) {
   const auto now = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 
+#include "common/seconds_since.h"
 #include "datasets/dataset.h"
 #include "harness/dataset_record.h"
 
@@ -36,8 +37,7 @@ bool WriteSimOnly(const Scenario& scenario,
   summary->points = static_cast<long long>(recorded.points);
   summary->sim_s = recorded.sim_s;
   if (progress) progress(scenario.duration_s, scenario.duration_s);
-  summary->wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary->wall_s = glio::SecondsSince(wall_start);
   return true;
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <variant>
 
+#include "common/seconds_since.h"
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "metrics/metrics.h"
@@ -20,15 +21,7 @@
 #include "reports/run_folder.h"
 
 namespace replay {
-namespace {
-
 using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& config) {
   const Clock::time_point t0 = Clock::now();
@@ -81,7 +74,7 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
     }
   }
   result.data_s = last_t > first_t ? last_t - first_t : 0.0;
-  result.total_s = Since(t0);
+  result.total_s = glio::SecondsSince(t0);
   return result;
 }
 
