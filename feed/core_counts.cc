@@ -62,6 +62,11 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   report->faults["gnss_realignments"] = gnss.realignments;
   report->faults["gnss_drift_scale_max"] = gnss.drift_scale_max;
   report->faults["gnss_latency_s"] = gnss.latency_s;
+  report->faults["gnss_course_updates"] = gnss.course_updates;
+  report->faults["gnss_course_rejected"] = gnss.course_rejected;
+  report->faults["gnss_track_yaw_deg"] = gnss.track_yaw_deg;
+  report->faults["gnss_track_roll_deg"] = gnss.track_roll_deg;
+  report->faults["gnss_track_pitch_deg"] = gnss.track_pitch_deg;
   report->faults["gnss_restarts"] = gnss.restarts;
 }
 

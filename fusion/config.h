@@ -80,14 +80,13 @@ struct GnssConfig {
   // Largest adaptive scale of the drift noise (gnss_filter.h); 1 = off, the default: the test
   // cannot tell a drifting odometry from an unmodelled receiver bias (NLOS multipath).
   double drift_scale_max = 1.0;
-  // Prior 1-sigma of the odometry track's yaw against the body's heading (gnss_filter.h): a
-  // LiDAR-body yaw calibration error turns the registered track, not the heading; > 0 takes
-  // T_W_G from the body heading and lets the filter estimate that yaw. Off (0) by default: with
-  // 1 deg (targetless LiDAR-IMU calibration residuals are below 0.04 rad, Jiao et al. 2019) the
-  // field preset's anchored ATE falls from 0.714 m to 0.315 m (seed 1, its 0.5 deg mount yaw),
-  // but float fixes then turn the output of the standard orchard (0.021 m -> 0.059 m): the prior
-  // split between the T_W_G yaw and this one cannot be told apart from the fixes alone.
-  double odometry_yaw_sigma_deg = 0.0;
+  // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
+  // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the
+  // heading. Targetless calibration leaves < 0.04 rad (2.3 deg, Jiao et al. 2019), read as about
+  // 2 sigma. The straight windows of the track (the non-holonomic constraint) and, for its yaw,
+  // the fixes estimate it; 0 holds D at the identity (T_W_G then follows the turned track:
+  // field 0.714 m at seed 1). (The key keeps its name: the yaw was its first axis.)
+  double odometry_yaw_sigma_deg = 1.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
   // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m

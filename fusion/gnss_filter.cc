@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
 namespace fusion {
 namespace {
 
@@ -16,6 +18,8 @@ constexpr int kTc = 4;
 constexpr int kPsiC = 7;
 constexpr int kB = 8;
 constexpr int kL = 11;
+constexpr int kPsiE = 12;
+constexpr int kTilt = 13;  // (roll, pitch) of the track
 
 Eigen::Matrix3d Yaw(double psi) {
   return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
@@ -59,7 +63,10 @@ void GnssFilter::Initialize(double t_s) {
   P_.block<3, 3>(kTg, kTg) = alignment_prior_;
   P_(kPsiG, kPsiG) = config_.alignment_sigma_rad * config_.alignment_sigma_rad;
   P_(kL, kL) = config_.latency_sigma_s * config_.latency_sigma_s;
-  P_(kPsiC, kPsiC) = config_.odometry_yaw_sigma_rad * config_.odometry_yaw_sigma_rad;
+  // psi_c starts at 0 exactly (W is the body frame at the start; it grows by the drift), psi_e
+  // by the calibration's prior.
+  P_(kPsiE, kPsiE) = config_.odometry_yaw_sigma_rad * config_.odometry_yaw_sigma_rad;
+  P_(kTilt, kTilt) = P_(kTilt + 1, kTilt + 1) = P_(kPsiE, kPsiE);
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
   have_previous_ = false;
@@ -73,7 +80,7 @@ void GnssFilter::AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3
   const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
   Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
   G.topLeftCorner<3, 3>() = Rc;
-  G.block<3, 1>(0, 3) = -YawDerivative(Rc * p_odom);
+  G.block<3, 1>(0, 3) = -YawDerivative(Rc * TrackRotation() * p_odom);
   G(3, 3) = 1.0;
   P_.block<4, 4>(kTc, kTc) += drift_scale_ * (G * cov_local * G.transpose());
 }
@@ -102,17 +109,27 @@ void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
 }
 
 Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
+                                    const Eigen::Vector3d& lever,
                                     const Eigen::Vector3d& v,
                                     Eigen::Matrix<double, 3, kN>* H) const {
   const Eigen::Matrix3d Rg = Yaw(x_(kPsiG));
   const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
-  const Eigen::Vector3d q = Rc * p + x_.segment<3>(kTc);
-  const Eigen::Vector3d v_w = Rg * Rc * v;
+  const Eigen::Matrix3d Re = TrackRotation();
+  // D turns the body track, not the lever arm (it is carried by the attitude).
+  const Eigen::Vector3d body_turned = Re * (p - lever);
+  const Eigen::Vector3d in_c = body_turned + lever;
+  const Eigen::Vector3d q = Rc * in_c + x_.segment<3>(kTc);
+  const Eigen::Vector3d v_w = Rg * Rc * Re * v;
   H->setZero();
   H->block<3, 3>(0, kTg).setIdentity();
   H->col(kPsiG) = YawDerivative(Rg * q);
   H->block<3, 3>(0, kTc) = Rg;
-  H->col(kPsiC) = Rg * YawDerivative(Rc * p);
+  H->col(kPsiC) = Rg * YawDerivative(Rc * in_c);
+  // The track's yaw: its Jacobian taken as a left perturbation (z x D b) at the current D, exact
+  // at D = I and off by second order for the small angles of a calibration error.
+  H->col(kPsiE) = Rg * Rc * YawDerivative(body_turned);
+  // The tilt's columns stay 0: the fixes' height does not enter the track's roll and pitch
+  // (gnss_filter.h), only the straight windows' climb does.
   H->block<3, 3>(0, kB).setIdentity();
   H->col(kL) = -v_w;
   return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(kB) - v_w * x_(kL);
@@ -145,13 +162,14 @@ GnssDecision GnssFilter::Update(double t_s,
                                 const Eigen::Vector3d& v_world,
                                 GnssStatus status,
                                 double sigma_m,
-                                const Eigen::Matrix3d& reg_cov) {
+                                const Eigen::Matrix3d& reg_cov,
+                                const Eigen::Vector3d& lever_odom) {
   PropagateBias(t_s, status, sigma_m);
   const auto s = static_cast<std::size_t>(status);
   const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
   const Eigen::Matrix3d white = inflation_[s] * (white_raw - reg_cov) + reg_cov;
   Eigen::Matrix<double, 3, kN> H;
-  const Eigen::Vector3d y = z - Predict(p_odom, v_world, &H);
+  const Eigen::Vector3d y = z - Predict(p_odom, lever_odom, v_world, &H);
   const Eigen::Matrix3d HPHt = H * P_ * H.transpose();
   const Eigen::Matrix3d S = HPHt + white;
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
@@ -172,7 +190,7 @@ GnssDecision GnssFilter::Update(double t_s,
 
   // Displacement test against the previous accepted fix of this status: the fix's displacement
   // against the odometry's, both carried into the GNSS-aligned frame by the current state.
-  const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * Yaw(x_(kPsiC));
+  const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * Yaw(x_(kPsiC)) * TrackRotation();
   if (have_previous_ && t_s - prev_t_s_ <= config_.displacement_window_s) {
     const double phi = std::exp(-(t_s - prev_t_s_) / config_.bias_tau_s[s]);
     const Eigen::Matrix3d bias_change =
@@ -200,6 +218,36 @@ GnssDecision GnssFilter::Update(double t_s,
   return GnssDecision::kAccepted;
 }
 
+bool GnssFilter::ScalarUpdate(const Vec& h, double y, double r) {
+  const double s = h.dot(P_ * h) + r;
+  if (!(s > 0.0) || !std::isfinite(y) || y * y / s > config_.course_gate_chi2) return false;
+  // Joseph form with the scalar noise r.
+  const Vec K = P_ * h / s;
+  x_ += K * y;
+  const Mat I_KH = Mat::Identity() - K * h.transpose();
+  P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  return true;
+}
+
+bool GnssFilter::UpdateCourse(const CourseSample& c) {
+  // The non-holonomic constraint of a straight window (gnss_filter.h): crab = -psi_e + n and
+  // climb = -(sin h roll - cos h pitch) + n, n the vehicle's own crab and climb over the window.
+  // The chi^2 gates drop a window with a real sideslip or an unmodelled manoeuvre (a reversal)
+  // instead of turning the track by it.
+  if (!initialized_) return false;
+  const double r = config_.course_sigma_rad * config_.course_sigma_rad;
+  Vec h = Vec::Zero();
+  h(kPsiE) = -1.0;
+  const bool crab_ok = ScalarUpdate(h, c.crab_rad - h.dot(x_), r);
+  (crab_ok ? course_updates_ : course_rejected_)++;
+  h.setZero();
+  h(kTilt) = -std::sin(c.heading_rad);
+  h(kTilt + 1) = std::cos(c.heading_rad);
+  if (!ScalarUpdate(h, c.climb_rad - h.dot(x_), r)) ++course_rejected_;
+  return crab_ok;
+}
+
 void GnssFilter::Realign(const Eigen::Vector3d& y) {
   P_.block<3, kN>(kTg, 0).setZero();
   P_.block<kN, 3>(0, kTg).setZero();
@@ -215,6 +263,65 @@ Eigen::Isometry3d GnssFilter::Correction() const {
   C.linear() = Yaw(x_(kPsiC));
   C.translation() = x_.segment<3>(kTc);
   return C;
+}
+
+Eigen::Isometry3d GnssFilter::Output(const Eigen::Isometry3d& T_odom_body) const {
+  // C D T D^-1 with D the track's rotation about the odometry origin: the track turns by D, the
+  // attitude is conjugated (for a level vehicle and a yaw-only D, unchanged).
+  const Eigen::Matrix3d Re = TrackRotation();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Re * T_odom_body.linear() * Re.transpose();
+  T.translation() = Re * T_odom_body.translation();
+  return Correction() * T;
+}
+
+Eigen::Vector3d GnssFilter::OutputVelocity(const Eigen::Vector3d& v_odom) const {
+  return Yaw(x_(kPsiC)) * TrackRotation() * v_odom;
+}
+
+Eigen::Matrix3d GnssFilter::TrackRotation() const {
+  return (Eigen::AngleAxisd(x_(kTilt), Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(x_(kTilt + 1), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(x_(kPsiE), Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+void CourseWindow::Start(const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& forward,
+                         double heading_rad) {
+  started_ = true;
+  p0_ = p;
+  h0_ = heading_rad;
+  dh_min_ = dh_max_ = 0.0;
+  forward_sum_ = forward;
+}
+
+bool CourseWindow::Add(const GnssFilterConfig& config,
+                       const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& forward,
+                       CourseSample* sample) {
+  const auto wrap = [](double a) { return std::remainder(a, 2.0 * glio::units::kPi); };
+  const double heading = std::atan2(forward.y(), forward.x());
+  const double dh = started_ ? wrap(heading - h0_) : 0.0;
+  dh_min_ = std::min(dh_min_, dh);
+  dh_max_ = std::max(dh_max_, dh);
+  if (!started_ || dh_max_ - dh_min_ > config.course_max_turn_rad) {
+    // A new window here: the first sample, or the window turned (its crab would be the lever's).
+    Start(p, forward, heading);
+    return false;
+  }
+  forward_sum_ += forward;
+  const Eigen::Vector3d d = p - p0_;
+  const double horizontal = d.head<2>().norm();
+  if (horizontal < config.course_window_m) return false;
+  // The chord against the mean forward axis of the window's samples (once per sweep, at a
+  // steady speed about evenly spaced along it); the next window starts here.
+  const Eigen::Vector3d& f = forward_sum_;
+  sample->heading_rad = std::atan2(f.y(), f.x());
+  sample->crab_rad = wrap(std::atan2(d.y(), d.x()) - sample->heading_rad);
+  sample->climb_rad = std::atan2(d.z(), horizontal) - std::atan2(f.z(), f.head<2>().norm());
+  Start(p, forward, heading);
+  return true;
 }
 
 Eigen::Isometry3d GnssFilter::AlignmentCorrection() const {

@@ -22,9 +22,33 @@
 //     deviation per solution status (reset when the status changes: a float bias does not carry
 //     into a fixed solution);
 //   - the fix latency L (constant): the fix is where the antenna was L seconds earlier, z shifted
-//     by -v L; observable from speed changes and turns.
+//     by -v L; observable from speed changes and turns;
+//   - the track yaw psi_e (constant): the yaw of the odometry's track against its own heading.
+//     A LiDAR-body yaw calibration error D makes scan-to-map odometry estimate D^-1 T D instead
+//     of T (the map is built in the mis-calibrated frame): the positions turn by psi_e about the
+//     start, the heading does not (yaw rotations commute). psi_c cannot model it (it turns the
+//     heading as well), and fixes alone cannot tell psi_e from psi_g: both turn the track.
+//   - the track's roll and pitch (constant): the same conjugation by the mount's roll and pitch
+//     error tilts the track (field preset: -0.3 deg pitch sank it 0.5 m over 100 m, lio and
+//     glio alike). The vertical half of the non-holonomic constraint observes it: the track's
+//     slope over a straight window against the body's pitch (levelled by gravity). The fixes'
+//     height does not enter it: under canopy it is off by twice the horizontal error for tens
+//     of seconds (float, single) and sees the roll only over the few metres the track spans
+//     across the rows (with it, the standard orchard's float fixes gave the track a false
+//     0.14 deg roll, its rotation ATE 0.02 -> 0.15 deg, seed 1). With psi_e they make the
+//     track's rotation D = Rx Ry Rz(psi_e).
 // Measurement (antenna, W through the initial alignment): z = R(psi_g) q + t_g + b - v L + n,
-// q = R(psi_c) p_O + t_c, n white with the fix's white variance times an adaptive factor.
+// q = R(psi_c) (D p_O + l_O) + t_c, p_O the odometry's body position, l_O the lever arm
+// R_O t_body_antenna, n white with the fix's white variance times an adaptive factor.
+// The track's yaw against the heading (UpdateCourse): a wheeled vehicle moves along its heading
+// (the non-holonomic constraint, Dissanayake et al., IEEE Trans. Robot. Autom. 17(5):731, 2001),
+// so over a straight window of the odometry's body track the course minus the mean heading is
+// -psi_e plus the vehicle's residual crab. The fixes give the track's whole rotation
+// psi_g + psi_c + psi_e (the GNSS track against the odometry's), this constraint its share
+// psi_e, so GNSS observes the heading psi_g + psi_c, and T_W_G (psi_g) stays consistent with the
+// body heading of W rather than with the turned track. The GNSS course itself (fix displacement
+// against the heading) is not fused separately: it is the same fix displacements the position
+// updates already use plus this constraint, and would count them twice.
 // Fault detection: the innovation chi^2 test against the prediction (3 DoF, 99.9 %), and the
 // displacement test (the sec. 2.5 rho check, generalised): the fix's displacement over the last
 // second against the odometry's, chi^2 against their white noise and the bias change. Rejected
@@ -52,6 +76,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "common/units.h"
 #include "fusion/types.h"
 
 namespace fusion {
@@ -64,9 +89,24 @@ struct GnssFilterConfig {
   double latency_sigma_s = 0.1;      // prior 1-sigma of the fix latency
   double alignment_sigma_m = 1.0;    // prior 1-sigma of the T_W_G translation correction
   double alignment_sigma_rad = 0.1;  // prior 1-sigma of its yaw correction
-  // Prior 1-sigma of the odometry track's yaw against the body heading (an extrinsic yaw error).
+  // Prior 1-sigma of the odometry track's rotation D against the body attitude (an extrinsic
+  // rotation error), per axis; 0 keeps D at the identity.
   double odometry_yaw_sigma_rad = 0.0;
-  double gate_chi2 = 16.27;  // chi^2(3 DoF) at 99.9 %
+  // The course window (CourseWindow): a straight stretch of the odometry's body track at least
+  // this long whose heading stays within course_max_turn_rad, and the 1-sigma of the vehicle's
+  // crab over it. The crab of a point a lever l ahead of the wheels' no-slip axle is l dh / d
+  // over a window of length d turning by dh (rigid-body kinematics): with l <= 1 m (an
+  // assumption: the body origin within a small orchard vehicle's length of its axle), 5 m and
+  // 1 deg bound it by 0.2 deg, taken as the 1-sigma (the tyres' sideslip on a straight, level
+  // row is far smaller: Dissanayake et al. 2001). The same 1-sigma for the climb: the chassis
+  // pitch follows the ground averaged over its wheelbase, so the window's mean pitch differs
+  // from its chord's slope by the end pitches' difference times wheelbase / d (an assumption:
+  // pitch excursions within 1 deg, a wheelbase within a fifth of the window).
+  double course_window_m = 5.0;
+  double course_max_turn_rad = 1.0 * glio::units::kDegToRad;
+  double course_sigma_rad = 0.2 * glio::units::kDegToRad;
+  double course_gate_chi2 = 10.83;  // chi^2(1 DoF) at 99.9 %
+  double gate_chi2 = 16.27;         // chi^2(3 DoF) at 99.9 %
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;
@@ -78,14 +118,44 @@ struct GnssFilterConfig {
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
 const char* ToString(GnssDecision d);
 
+// What a straight window of the odometry's body track says (rad): its course minus its mean
+// heading (crab) and its slope minus its mean pitch (climb), the window's mean heading.
+struct CourseSample {
+  double crab_rad = 0.0;
+  double climb_rad = 0.0;
+  double heading_rad = 0.0;
+};
+
+// Straight windows of the odometry's body track for GnssFilter::UpdateCourse: fed the body's
+// position and forward axis (x; odometry frame) once per sweep, it returns true and the window's
+// CourseSample when the body has moved course_window_m horizontally with the heading within
+// course_max_turn_rad; a window that turns more starts again.
+class CourseWindow {
+ public:
+  bool Add(const GnssFilterConfig& config,
+           const Eigen::Vector3d& p_odom_m,
+           const Eigen::Vector3d& forward_odom,
+           CourseSample* sample);
+
+ private:
+  void Start(const Eigen::Vector3d& p, const Eigen::Vector3d& forward, double heading_rad);
+  bool started_ = false;
+  Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
+  double h0_ = 0.0;
+  double dh_min_ = 0.0;
+  double dh_max_ = 0.0;
+  Eigen::Vector3d forward_sum_ = Eigen::Vector3d::Zero();
+};
+
 class GnssFilter {
  public:
-  static constexpr int kN = 12;  // t_g(3) psi_g t_c(3) psi_c b(3) L
+  static constexpr int kN = 15;  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2)
   using Vec = Eigen::Matrix<double, kN, 1>;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
   explicit GnssFilter(const GnssFilterConfig& config = {});
   bool initialized() const { return initialized_; }
+  const GnssFilterConfig& config() const { return config_; }
   // Starts the filter (the first fix after T_W_G's yaw is known).
   void Initialize(double t_s);
   // Drift of the odometry at a keyframe: `cov_local` is the covariance of (t, yaw) of the
@@ -93,17 +163,28 @@ class GnssFilter {
   void AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3d& p_odom);
   // One fix: z the antenna in W through the initial alignment, p_odom the odometry's antenna at
   // the fix time, v_world its velocity, sigma_m the fix's 1-sigma (reported, floored by status),
-  // reg_cov the registration's translation covariance (white odometry noise).
+  // reg_cov the registration's translation covariance (white odometry noise), lever_odom the
+  // antenna's lever arm R_O t_body_antenna in the odometry frame (psi_e turns p_odom - lever_odom).
   GnssDecision Update(double t_s,
                       const Eigen::Vector3d& z,
                       const Eigen::Vector3d& p_odom,
                       const Eigen::Vector3d& v_world,
                       GnssStatus status,
                       double sigma_m,
-                      const Eigen::Matrix3d& reg_cov);
+                      const Eigen::Matrix3d& reg_cov,
+                      const Eigen::Vector3d& lever_odom = Eigen::Vector3d::Zero());
+  // The non-holonomic constraint of a straight window (CourseWindow): crab = -psi_e + n, and
+  // climb = -(sin h roll - cos h pitch) of the track + n (h the heading). Each passes its own
+  // chi^2 gate; true if the crab did.
+  bool UpdateCourse(const CourseSample& sample);
 
-  // C: odometry frame -> W.
+  // C: odometry frame -> W (without psi_e).
   Eigen::Isometry3d Correction() const;
+  // The published pose of an odometry pose: C D T D^-1, D the yaw psi_e about the body origin
+  // (positions turn by psi_c + psi_e, the heading by psi_c).
+  Eigen::Isometry3d Output(const Eigen::Isometry3d& T_odom_body) const;
+  // The published velocity of an odometry velocity (the track's rotation).
+  Eigen::Vector3d OutputVelocity(const Eigen::Vector3d& v_odom) const;
   // The correction of T_W_G: the GNSS-aligned W (z) -> W.
   Eigen::Isometry3d AlignmentCorrection() const;
   const Vec& x() const { return x_; }
@@ -111,18 +192,28 @@ class GnssFilter {
   double last_nis() const { return last_nis_; }
   double inflation(GnssStatus s) const { return inflation_[static_cast<int>(s)]; }
   double latency_s() const { return x_(11); }
+  double track_yaw_rad() const { return x_(12); }
+  // The track's roll and pitch (rotations about W's x and y through the odometry origin).
+  Eigen::Vector2d track_tilt_rad() const { return x_.segment<2>(13); }
+  int course_updates() const { return course_updates_; }
+  int course_rejected() const { return course_rejected_; }
   int realignments() const { return realignments_; }
   double drift_scale() const { return drift_scale_; }
   const Eigen::Vector3d bias() const { return x_.segment<3>(8); }
 
  private:
   Eigen::Vector3d Predict(const Eigen::Vector3d& p_odom,
+                          const Eigen::Vector3d& lever_odom,
                           const Eigen::Vector3d& v_world,
                           Eigen::Matrix<double, 3, kN>* H) const;
   void PropagateBias(double t_s, GnssStatus status, double sigma_m);
   void Adapt(GnssStatus status, double nis);
   void AdaptDrift(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& S);
   void Realign(const Eigen::Vector3d& innovation);
+  // A scalar measurement y = h x + n, var r (y: the innovation), chi^2(1)-gated.
+  bool ScalarUpdate(const Vec& h, double innovation, double r);
+  // D: Rx(roll) Ry(pitch) Rz(psi_e) of the track.
+  Eigen::Matrix3d TrackRotation() const;
 
   GnssFilterConfig config_;
   bool initialized_ = false;
@@ -136,6 +227,8 @@ class GnssFilter {
   bool rejecting_ = false;
   double reject_start_s_ = 0.0;
   int realignments_ = 0;
+  int course_updates_ = 0;
+  int course_rejected_ = 0;
   double drift_scale_ = 1.0;
   Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d alignment_prior_ = Eigen::Matrix3d::Identity();

@@ -89,8 +89,12 @@ Odometry::Impl::Impl(const Config& config, const Extrinsics& extrinsics)
                  config.icp.initial_threshold_m,
                  config.mode == Mode::kLo ? 0.1 : 0.0) {}
 
-Eigen::Isometry3d Odometry::Impl::OutputCorrection() const {
-  return filter_.initialized() ? filter_.Correction() : Eigen::Isometry3d::Identity();
+Eigen::Isometry3d Odometry::Impl::CorrectedPose(const Eigen::Isometry3d& T_odom_body) const {
+  return filter_.initialized() ? filter_.Output(T_odom_body) : T_odom_body;
+}
+
+Eigen::Vector3d Odometry::Impl::CorrectedVelocity(const Eigen::Vector3d& v_odom) const {
+  return filter_.initialized() ? filter_.OutputVelocity(v_odom) : v_odom;
 }
 
 Eigen::Isometry3d Odometry::Impl::WorldFromEnu() const {
@@ -99,13 +103,12 @@ Eigen::Isometry3d Odometry::Impl::WorldFromEnu() const {
 }
 
 State Odometry::Impl::PublicState() const {
-  // The observer's state in the output frame: the filter's correction C (identity without it)
+  // The observer's state in the output frame: the filter's correction (identity without it)
   // changes only when a sweep is processed, as the observer's state does.
-  const Eigen::Isometry3d C = OutputCorrection();
   State s;
   s.t_s = observer_.nav.t_s;
-  s.T_world_body = C * observer_.nav.T_world_body();
-  s.v_world_body_mps = C.linear() * observer_.nav.v_world_body;
+  s.T_world_body = CorrectedPose(observer_.nav.T_world_body());
+  s.v_world_body_mps = CorrectedVelocity(observer_.nav.v_world_body);
   s.accel_bias_mps2 = observer_.accel_bias_mps2;
   s.gyro_bias_radps = observer_.gyro_bias_radps;
   s.T_world_enu = WorldFromEnu();
@@ -125,7 +128,7 @@ StampedPose Odometry::Impl::LatestPose() const {
     return p;
   }
   p.t_s = live_.t_s;
-  p.T_world_body = OutputCorrection() * live_.T_world_body();
+  p.T_world_body = CorrectedPose(live_.T_world_body());
   return p;
 }
 
@@ -213,7 +216,7 @@ void Odometry::Impl::PublishScan(
   initialized_ = true;
   registration_ok_ = registered;
   degraded_ = (UsesLidar() && !registered) || rec->faults != 0;
-  scan_poses_.push_back({t_end, OutputCorrection() * observer_.nav.T_world_body()});
+  scan_poses_.push_back({t_end, CorrectedPose(observer_.nav.T_world_body())});
   if (UsesImu()) RepropagateLive();
   const auto t5 = Clock::now();
   rec->times.map_ms = Ms(t4, t5);

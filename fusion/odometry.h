@@ -147,7 +147,12 @@ struct GnssCounters {
   int realignments = 0;           // gnss_filter.h: re-alignments after a long rejection
   double drift_scale_max = 1.0;   // gnss_filter.h: largest adaptive scale of the drift noise
   double latency_s = 0.0;         // gnss_filter.h: the estimated fix latency (last)
-  int restarts = 0;               // mode gnss: restarts from the fixes after losing them
+  int course_updates = 0;         // gnss_filter.h: straight windows fused (track yaw vs heading)
+  int course_rejected = 0;        // gnss_filter.h: straight windows its chi^2 gate dropped
+  double track_yaw_deg = 0.0;     // gnss_filter.h: the estimated track yaw psi_e (last)
+  double track_roll_deg = 0.0;    // gnss_filter.h: the estimated track roll and pitch (last)
+  double track_pitch_deg = 0.0;
+  int restarts = 0;  // mode gnss: restarts from the fixes after losing them
 };
 
 // What AddGnss did with a fix.

@@ -102,12 +102,14 @@ GnssReject Odometry::Impl::CheckFixAgainstPrediction(const AcceptedFix& a, doubl
     healthy = std::abs(d_g - d_w) < config_.gnss.health_distance_m;
   } else {
     // Eq. (5): health check against the predicted position (in W: through the filter's
-    // correction of the odometry frame, identity without it).
-    const Eigen::Isometry3d C = OutputCorrection();
-    const Eigen::Vector3d p_gnss =
-        GnssBodyInWorld(a, Eigen::Quaterniond(C.linear()) * live_.q_world_body);
+    // correction of the odometry frame and its track yaw, identity without it).
+    Eigen::Isometry3d T_pred = Eigen::Isometry3d::Identity();
+    T_pred.linear() = live_.q_world_body.toRotationMatrix();
+    T_pred.translation() = p_pred;
+    const Eigen::Isometry3d T_out = CorrectedPose(T_pred);
+    const Eigen::Vector3d p_gnss = GnssBodyInWorld(a, Eigen::Quaterniond(T_out.linear()));
     double d2 = 0.0;
-    healthy = GnssHealthy(p_gnss, C * p_pred, config_.gnss.health_distance_m, &d2);
+    healthy = GnssHealthy(p_gnss, T_out.translation(), config_.gnss.health_distance_m, &d2);
   }
   if (!healthy && LosesGnssTrack()) gnss_lost_ = true;
   if (!healthy && !gnss_lost_) {

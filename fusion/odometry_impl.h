@@ -60,8 +60,10 @@ struct Odometry::Impl {
   bool FiltersGnss() const {
     return config_.mode == Mode::kGlio && config_.gnss.fusion == GnssFusion::kFilter;
   }
-  // The odometry frame O -> W: the filter's drift correction (identity otherwise).
-  Eigen::Isometry3d OutputCorrection() const;
+  // An odometry-frame (O) pose and velocity in W: through the filter's correction (its drift and
+  // track yaw, GnssFilter::Output), unchanged without it.
+  Eigen::Isometry3d CorrectedPose(const Eigen::Isometry3d& T_odom_body) const;
+  Eigen::Vector3d CorrectedVelocity(const Eigen::Vector3d& v_odom) const;
   // ENU -> W as currently estimated.
   Eigen::Isometry3d WorldFromEnu() const;
 
@@ -209,6 +211,7 @@ struct Odometry::Impl {
   std::optional<Eigen::Vector3d> prev_gnss_body_world_;  // at the previous scan end (precise fix)
   std::optional<Eigen::Vector3d> prev_meas_position_;
   GnssFilter filter_;
+  CourseWindow course_window_;  // straight windows of the odometry track (GnssFilter::UpdateCourse)
   Eigen::Isometry3d filter_T_world_enu0_ = Eigen::Isometry3d::Identity();  // T_W_G at its start
   // Registration covariance of the last sweep about the sensor (t, theta); translation floored.
   Eigen::Matrix<double, 6, 6> reg_cov_ = Eigen::Matrix<double, 6, 6>::Identity();

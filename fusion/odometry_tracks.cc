@@ -2,6 +2,7 @@
 // tracks (fusion/gnss.h), the heading-dead-reckoned track, the GNSS filter of gnss_fusion: filter
 // (fusion/gnss_filter.h), and mode gnss's sweep without LiDAR.
 #include <algorithm>
+#include <cmath>
 
 #include "common/units.h"
 #include "fusion/odometry_impl.h"
@@ -16,9 +17,7 @@ void Odometry::Impl::AddAlignmentPairs(const Eigen::Isometry3d& correction,
     if (!InSweep(f, t_prev, t_end)) continue;
     const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
     Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
-    if (!UsesLidar() || (FiltersGnss() && config_.gnss.odometry_yaw_sigma_deg > 0.0)) {
-      if (!DeadReckonAntenna(f, T_wb, &p_ant)) continue;
-    }
+    if (!UsesLidar() && !DeadReckonAntenna(f, T_wb, &p_ant)) continue;
     alignment_.AddPair(f.p_enu_antenna, p_ant, f.sigma_m, config_.gnss.yaw_baseline_m,
                        config_.gnss.yaw_freeze_m);
   }
@@ -28,11 +27,8 @@ bool Odometry::Impl::DeadReckonAntenna(const AcceptedFix& f,
                                        const Eigen::Isometry3d& T_wb,
                                        Eigen::Vector3d* p_ant) {
   // The antenna track dead-reckoned along the body's heading (x forward) with the fixes' step
-  // lengths, valid for a vehicle driving forwards. Mode gnss has no other track. For the
-  // filter (with gnss_odometry_yaw_sigma_deg > 0) it gives T_W_G in the body's frame rather
-  // than the odometry track's: a LiDAR-body yaw calibration error turns the registered track
-  // but not the heading (field preset: 0.5 deg turned the track 0.57 deg, 1 m of lateral
-  // error over 100 m), and the filter's odometry yaw takes the difference.
+  // lengths, valid for a vehicle driving forwards. Mode gnss has no other track. (glio takes
+  // the registered track, and its filter the track's yaw against the heading: gnss_filter.h.)
   // A step is taken once the fix moved kDrStepM: the white noise of the fixes lengthens a
   // step by about sigma^2 / (2 step), under 1 % for float fixes over a metre.
   constexpr double kDrStepM = 1.0;
@@ -91,9 +87,10 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     if (!InSweep(f, t_prev, t_end)) continue;
     const NavState at = trajectory_.At(f.t_s);
     const Eigen::Isometry3d T_wb = correction * at.T_world_body();
-    const GnssDecision d = filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna,
-                                          T_wb * lever, correction.linear() * at.v_world_body,
-                                          f.status, f.sigma_m, reg_cov_.topLeftCorner<3, 3>());
+    const GnssDecision d =
+        filter_.Update(f.t_s, filter_T_world_enu0_ * f.p_enu_antenna, T_wb * lever,
+                       correction.linear() * at.v_world_body, f.status, f.sigma_m,
+                       reg_cov_.topLeftCorner<3, 3>(), T_wb.linear() * lever);
     rec->gnss_nis = filter_.last_nis();
     gnss_counts_.realignments = filter_.realignments();
     gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
@@ -113,6 +110,18 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
       rec->gnss_last_reject = GnssReject::kDisplacement;
     }
   }
+  // The track's yaw against the heading (gnss_filter.h): the sweep's body pose in the odometry
+  // frame into the straight-window constraint.
+  const Eigen::Isometry3d T_ob = observer_.nav.T_world_body();
+  CourseSample sample;
+  if (course_window_.Add(filter_.config(), T_ob.translation(), T_ob.linear().col(0), &sample)) {
+    filter_.UpdateCourse(sample);
+  }
+  gnss_counts_.course_updates = filter_.course_updates();
+  gnss_counts_.course_rejected = filter_.course_rejected();
+  gnss_counts_.track_yaw_deg = filter_.track_yaw_rad() * glio::units::kRadToDeg;
+  gnss_counts_.track_roll_deg = filter_.track_tilt_rad().x() * glio::units::kRadToDeg;
+  gnss_counts_.track_pitch_deg = filter_.track_tilt_rad().y() * glio::units::kRadToDeg;
   if (drifted) {
     Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
     q.topLeftCorner<3, 3>() = reg_cov_.topLeftCorner<3, 3>();

@@ -77,10 +77,13 @@ run:
   modes: [glio, lio, lo, gnss]
 expect:                        # test bounds ~2.5x the seed-1 result (glio 0.063 m, lio 0.030 m,
                                # lo 0.040 m), not targets: the effects are not tuned to them
-  # glio: the anchored ATE (its headline), 0.714 m at seed 1 with gnss_fusion: filter (lio
-  # 0.723 m anchored; gnss 0.248 m): the odometry's track is turned by the LiDAR mount error and
-  # T_W_G, fitted to that track, turns the fixes with it (an open problem, not a target); the
-  # paper's fusion gave 0.395 m. lio: the posyaw-aligned ATE, 0.164 m (se3: 0.030 m).
-  glio: {ate_trans_rmse_m_max: 1.1, ate_rot_rmse_deg_max: 1.5, row_switches_max: 0}
+  # glio: the anchored ATE (its headline), 0.111 m / 0.202 deg at seed 1 with gnss_fusion:
+  # filter (lio 0.723 m / 0.251 deg anchored; gnss 0.247 m). The LiDAR mount error conjugates the
+  # registered poses: the track turns by 0.48 deg and sinks by 0.34 deg while the heading stays;
+  # the GNSS filter's track rotation (straight windows of the track, the non-holonomic
+  # constraint, and the fixes) takes it back (fusion/gnss_filter.h; before it, T_W_G fitted to
+  # the turned track and glio got 0.714 m). glio's bounds: 0.3 m, below GNSS alone at seed 1,
+  # and 0.5 deg, ~2.5x its rotation. lio: the posyaw-aligned ATE, 0.164 m (se3: 0.030 m).
+  glio: {ate_trans_rmse_m_max: 0.3, ate_rot_rmse_deg_max: 0.5, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.25, ate_rot_rmse_deg_max: 1.5, row_switches_max: 0}
   lo: {ate_trans_rmse_m_max: 0.2, ate_rot_rmse_deg_max: 2.0, row_switches_max: 1}

@@ -1,12 +1,14 @@
 // Tests fusion/gnss_filter and the registration covariance (fusion/registration.h): a corridor's
 // covariance is long along it; a constant GNSS bias is absorbed, not followed; a false fix is
 // rejected and an honest one accepted; the adaptive noise grows with inconsistent fixes and
-// relaxes; drift and a yaw error of the odometry are corrected from exact GNSS.
+// relaxes; drift and a yaw error of the odometry are corrected from exact GNSS; a LiDAR mount yaw
+// (the track turned, the heading not) is told apart from a heading error by the straight windows.
 #include "fusion/gnss_filter.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "common/units.h"
 #include "fusion/registration.h"
@@ -227,24 +229,196 @@ TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
   EXPECT_LT((d.Output(yawed(p)) - p).norm(), 0.03);
 }
 
-// A LiDAR-body yaw calibration error turns the odometry's whole track by 0.5 deg from the start.
-// With T_W_G from the body heading (its yaw known to 0.05 deg) and a 1 deg prior on the odometry
-// yaw, exact fixes give the track's yaw to the odometry, not to T_W_G.
-TEST(GnssFilter, OdometryYawFromTheStartIsTakenAgainstAPreciseAlignment) {
+// A LiDAR-body yaw calibration error (the field preset's 0.5 deg mount yaw) turns the odometry's
+// whole track from the start and leaves its heading (yaw rotations commute: D^-1 T D). T_W_G,
+// fitted to that track, turns the fixes with it: in the filter's initial frame they lie on the
+// turned track too. Driving straight along x, `course` says whether the straight windows of the
+// track (non-holonomic constraint) reach the filter; returns the output position error at the end.
+struct MountYawDrive {
+  double err_rad;
+  GnssFilter filter;
+  CourseWindow window;
+  int course_updates = 0;
+
+  MountYawDrive(double err, double prior_rad) : err_rad(err), filter(Config(prior_rad)) {
+    filter.Initialize(0.0);
+  }
+  static GnssFilterConfig Config(double prior_rad) {
+    GnssFilterConfig c;
+    c.odometry_yaw_sigma_rad = prior_rad;
+    return c;
+  }
+  Eigen::Vector3d Turned(const Eigen::Vector3d& p) const {
+    return Eigen::AngleAxisd(err_rad, Eigen::Vector3d::UnitZ()) * p;
+  }
+  // The published pose error at the end (position, heading in rad).
+  std::pair<double, double> Run(double duration_s, bool course) {
+    const Eigen::Vector3d lever(0.154, 0.02, -0.623);  // Table 1's antenna
+    double t = 0.0;
+    for (; t < duration_s - 1e-9; t += 0.1) {
+      const Eigen::Vector3d body(t, 0.0, 0.0);  // truth; heading 0 in truth and odometry
+      const Eigen::Vector3d p_odom = Turned(body) + lever;
+      const Eigen::Vector3d z = Turned(body + lever);
+      filter.Update(t, z, p_odom, Turned(Eigen::Vector3d(1.0, 0.0, 0.0)), GnssStatus::kFixed, 0.02,
+                    kRegCov, lever);
+      if (std::fmod(t + 1e-6, 5.0) < 0.1) filter.AddDrift(Drift(0.001, 0.001 * kDegToRad), p_odom);
+      CourseSample sample;
+      if (course && window.Add(filter.config(), Turned(body), Eigen::Vector3d::UnitX(), &sample)) {
+        course_updates += filter.UpdateCourse(sample) ? 1 : 0;
+      }
+    }
+    Eigen::Isometry3d T_odom = Eigen::Isometry3d::Identity();
+    T_odom.translation() = Turned(Eigen::Vector3d(t - 0.1, 0.0, 0.0));
+    const Eigen::Isometry3d out = filter.Output(T_odom);
+    const double heading = std::atan2(out.linear()(1, 0), out.linear()(0, 0));
+    return {(out.translation() - Eigen::Vector3d(t - 0.1, 0.0, 0.0)).norm(), heading};
+  }
+};
+
+TEST(GnssFilter, TrackYawOfAMountErrorIsRecoveredOnAStraightDrive) {
+  const double err = 0.5 * kDegToRad;
+  MountYawDrive d(err, 1.0 * kDegToRad);
+  const auto [position_error, heading] = d.Run(80.0, true);
+  EXPECT_GE(d.course_updates, 14);
+  // psi_e turns the track back; the fixes' frame was turned by the fit: psi_g takes that.
+  EXPECT_NEAR(d.filter.track_yaw_rad(), -err, 0.05 * kDegToRad);
+  EXPECT_NEAR(d.filter.x()(3), err, 0.05 * kDegToRad);
+  EXPECT_LT(position_error, 0.05);
+  // The heading was right and stays right.
+  EXPECT_LT(std::abs(heading), 0.05 * kDegToRad);
+  // Without the straight windows the fixes cannot tell the track's yaw from T_W_G's: the output
+  // stays on the turned track (0.7 m off at 80 m).
+  MountYawDrive without(err, 1.0 * kDegToRad);
+  EXPECT_GT(without.Run(80.0, false).first, 0.5);
+  // With a zero prior psi_e stays 0 whatever the windows say.
+  MountYawDrive off(err, 0.0);
+  off.Run(80.0, true);
+  EXPECT_EQ(off.filter.track_yaw_rad(), 0.0);
+}
+
+TEST(GnssFilter, AHeadingErrorIsCorrectedAsHeadingNotAsTrackYaw) {
+  // The odometry's heading and track turn together by 2 deg at 30 m (a weakly observed
+  // registration yaw): the straight windows see no crab, so psi_e stays 0 and psi_c takes it.
   GnssFilterConfig c;
-  c.alignment_sigma_rad = 0.05 * kDegToRad;
-  c.alignment_sigma_m = 0.02;
   c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
   Drive d(c);
-  const double err = 0.5 * kDegToRad;
-  auto turned = [err](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * p;
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.01 * kDegToRad));
+  const double err = 2.0 * kDegToRad;
+  const Eigen::Vector3d c0(30.0, 0.0, 0.0);
+  d.filter.AddDrift(Drift(0.001, err), c0);
+  CourseWindow window;
+  for (; d.t < 60.0 - 1e-9; d.t += 0.1) {
+    const Eigen::Vector3d truth(d.t, 0.0, 0.0);
+    const Eigen::Vector3d odom =
+        c0 + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (truth - c0);
+    d.filter.Update(d.t, truth, odom, Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02,
+                    kRegCov);
+    CourseSample sample;
+    const Eigen::Vector3d forward(std::cos(err), std::sin(err), 0.0);
+    if (window.Add(d.filter.config(), odom, forward, &sample)) d.filter.UpdateCourse(sample);
+  }
+  EXPECT_GT(d.filter.course_updates(), 4);
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDegToRad);
+  EXPECT_LT(std::abs(d.filter.track_yaw_rad()), 0.05 * kDegToRad);
+}
+
+// A straight level drive along x with a keyframe every 5 m and the straight windows fed to the
+// filter; `odom` maps the true body position to the odometry's, `gnss` to the fix.
+template <class Odom, class Gnss>
+void LevelDriveWithWindows(double duration_s, Odom odom, Gnss gnss, GnssFilter* f) {
+  CourseWindow window;
+  for (double t = 0.0; t < duration_s - 1e-9; t += 0.1) {
+    const Eigen::Vector3d truth(t, 0.0, 0.0);
+    f->Update(t, gnss(truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02,
+              kRegCov);
+    if (std::fmod(t + 1e-6, 5.0) < 0.1) f->AddDrift(Drift(0.001, 0.001 * kDegToRad), odom(truth));
+    CourseSample sample;
+    if (window.Add(f->config(), odom(truth), Eigen::Vector3d::UnitX(), &sample)) {
+      f->UpdateCourse(sample);
+    }
+  }
+}
+
+TEST(GnssFilter, TrackPitchIsTakenFromTheClimbNotFromTheFixesHeight) {
+  GnssFilterConfig c;
+  c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
+  // A mount pitch error tilts the odometry's track about its start: driving level along x it
+  // sinks 5 mm per metre (0.3 deg) while the body's pitch stays level.
+  const double err = 0.3 * kDegToRad;
+  auto tilted = [err](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return Eigen::AngleAxisd(err, Eigen::Vector3d::UnitY()) * p;
   };
-  d.Run(80.0, turned, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.001 * kDegToRad));
-  EXPECT_NEAR(d.filter.x()(7), -err, 0.05 * kDegToRad);
-  const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
-  EXPECT_GT((turned(p) - p).norm(), 0.6);
-  EXPECT_LT((d.Output(turned(p)) - p).norm(), 0.05);
+  auto exact = [](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p; };
+  GnssFilter f(c);
+  f.Initialize(0.0);
+  LevelDriveWithWindows(60.0, tilted, exact, &f);
+  EXPECT_NEAR(f.track_tilt_rad().y(), -err, 0.05 * kDegToRad);
+  Eigen::Isometry3d T_odom = Eigen::Isometry3d::Identity();
+  T_odom.translation() = tilted(Eigen::Vector3d(59.9, 0.0, 0.0));
+  EXPECT_GT(std::abs(T_odom.translation().z()), 0.25);
+  EXPECT_LT((f.Output(T_odom).translation() - Eigen::Vector3d(59.9, 0.0, 0.0)).norm(), 0.03);
+
+  // A level odometry and fixes whose height drifts by 5 mm per metre (a slow vertical error
+  // under canopy): the track is not tilted by it.
+  GnssFilter g(c);
+  g.Initialize(0.0);
+  auto sinking = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p - Eigen::Vector3d(0.0, 0.0, 0.005 * p.x());
+  };
+  LevelDriveWithWindows(60.0, exact, sinking, &g);
+  EXPECT_LT(g.track_tilt_rad().norm(), 0.02 * kDegToRad);
+}
+
+TEST(CourseWindow, StraightWindowsGiveTheirCrabAndClimbAndTurningOnesNone) {
+  GnssFilterConfig c;
+  for (const double crab_deg : {-0.7, 0.0, 0.3, 2.0}) {
+    CourseWindow w;
+    const double crab = crab_deg * kDegToRad;
+    const double climb = -0.5 * crab;  // the track sinking or climbing against a level body
+    const double heading = 0.4;        // driving north-east, the track crabbing by `crab`
+    const Eigen::Vector3d forward(std::cos(heading), std::sin(heading), 0.0);
+    int windows = 0;
+    for (int k = 0; k <= 120; ++k) {
+      const double s = 0.1 * k;
+      const Eigen::Vector3d p(s * std::cos(heading + crab), s * std::sin(heading + crab),
+                              s * std::tan(climb));
+      CourseSample out;
+      if (w.Add(c, p, forward, &out)) {
+        ++windows;
+        EXPECT_NEAR(out.crab_rad, crab, 1e-9) << "crab " << crab_deg;
+        EXPECT_NEAR(out.climb_rad, climb, 1e-9) << "crab " << crab_deg;
+        EXPECT_NEAR(out.heading_rad, heading, 1e-9);
+      }
+    }
+    EXPECT_EQ(windows, 2) << "crab " << crab_deg;  // 12 m: two 5 m windows
+  }
+  // A row-end turn of 90 deg over 12 m: no window stays within 1 deg long enough.
+  CourseWindow w;
+  int windows = 0;
+  for (int k = 0; k <= 120; ++k) {
+    const double a = 0.5 * glio::units::kPi * k / 120.0;
+    const double r = 12.0 / (0.5 * glio::units::kPi);
+    CourseSample out;
+    windows += w.Add(c, Eigen::Vector3d(r * std::sin(a), r * (1.0 - std::cos(a)), 0.0),
+                     Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), &out)
+                   ? 1
+                   : 0;
+  }
+  EXPECT_EQ(windows, 0);
+}
+
+TEST(GnssFilter, CourseGateDropsASideslipWindow) {
+  GnssFilterConfig c;
+  c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
+  GnssFilter f(c);
+  f.Initialize(0.0);
+  for (int k = 0; k < 20; ++k) EXPECT_TRUE(f.UpdateCourse(CourseSample{}));
+  // After 20 windows of no crab psi_e is known to 0.05 deg: a 3 deg crab is a sideslip.
+  CourseSample slip;
+  slip.crab_rad = 3.0 * kDegToRad;
+  EXPECT_FALSE(f.UpdateCourse(slip));
+  EXPECT_EQ(f.course_rejected(), 1);
+  EXPECT_LT(std::abs(f.track_yaw_rad()), 1e-9);
 }
 
 TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
