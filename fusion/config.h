@@ -82,11 +82,14 @@ struct GnssConfig {
   double drift_scale_max = 1.0;
   // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
   // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the
-  // heading. Targetless calibration leaves < 0.04 rad (2.3 deg, Jiao et al. 2019), read as about
-  // 2 sigma. The straight windows of the track (the non-holonomic constraint) and, for its yaw,
-  // the fixes estimate it; 0 holds D at the identity (T_W_G then follows the turned track:
-  // field 0.714 m at seed 1). (The key keeps its name: the yaw was its first axis.)
-  double odometry_yaw_sigma_deg = 1.0;
+  // heading. The straight windows of the track (the non-holonomic constraint) estimate it. 0, the
+  // default, holds D at the identity, as the paper's system does (it has no such state): right
+  // for a calibrated rig, where a few noisy windows against a wide prior only add their noise
+  // (quick, seed 1: 0.030 -> 0.054 m with 1 deg, from one window's 0.19 deg climb). For a
+  // targetless LiDAR-IMU calibration, whose residuals are below 0.04 rad (2.3 deg, Jiao et al.
+  // 2019), 1 deg (about 2 sigma): field, whose 0.5 deg mount yaw turns the track by 0.48 deg,
+  // 0.714 -> 0.11 m at seed 1. (The key keeps its name: the yaw was its first axis.)
+  double odometry_yaw_sigma_deg = 0.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
   // 0.5-2 mm; the floor keeps a noiseless scene from claiming zero drift. (registration_sigma_m

@@ -202,9 +202,14 @@ GnssDecision GnssFilter::Update(double t_s,
       return GnssDecision::kRejectedDisplacement;
   }
 
-  // Kalman update (Joseph form).
-  const Eigen::Matrix<double, kN, 3> K =
-      P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
+  // Kalman update (Joseph form, valid for any gain). The track's rotation D is a consider
+  // state of the fixes (Schmidt-Kalman filter: S. F. Schmidt 1966; D. Simon, Optimal State
+  // Estimation, Wiley 2006): they use its value and uncertainty, but only the straight windows
+  // move it. The fixes see D's yaw apart from psi_c only through the antenna's lever arm
+  // (0.15 m horizontally), so a float bias that changes at a U-turn, where the lever reverses,
+  // would read as track yaw at 1/0.15 rad per metre (field, seed 1: 0.111 -> 0.098 m).
+  Eigen::Matrix<double, kN, 3> K = P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
+  K.middleRows<3>(kPsiE).setZero();
   x_ += K * y;
   const Mat I_KH = Mat::Identity() - K * H;
   P_ = I_KH * P_ * I_KH.transpose() + K * white * K.transpose();
@@ -236,15 +241,16 @@ bool GnssFilter::UpdateCourse(const CourseSample& c) {
   // The chi^2 gates drop a window with a real sideslip or an unmodelled manoeuvre (a reversal)
   // instead of turning the track by it.
   if (!initialized_) return false;
-  const double r = config_.course_sigma_rad * config_.course_sigma_rad;
   Vec h = Vec::Zero();
   h(kPsiE) = -1.0;
-  const bool crab_ok = ScalarUpdate(h, c.crab_rad - h.dot(x_), r);
+  const bool crab_ok = ScalarUpdate(h, c.crab_rad - h.dot(x_), c.crab_sigma_rad * c.crab_sigma_rad);
   (crab_ok ? course_updates_ : course_rejected_)++;
   h.setZero();
   h(kTilt) = -std::sin(c.heading_rad);
   h(kTilt + 1) = std::cos(c.heading_rad);
-  if (!ScalarUpdate(h, c.climb_rad - h.dot(x_), r)) ++course_rejected_;
+  if (!ScalarUpdate(h, c.climb_rad - h.dot(x_), c.climb_sigma_rad * c.climb_sigma_rad)) {
+    ++course_rejected_;
+  }
   return crab_ok;
 }
 
@@ -286,30 +292,43 @@ Eigen::Matrix3d GnssFilter::TrackRotation() const {
       .toRotationMatrix();
 }
 
-void CourseWindow::Start(const Eigen::Vector3d& p,
-                         const Eigen::Vector3d& forward,
-                         double heading_rad) {
+namespace {
+
+// The body's roll and the elevation of its forward axis (rad), in the gravity-levelled odometry
+// frame.
+Eigen::Vector2d BodyTilt(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::atan2(R(2, 0), R.col(0).head<2>().norm())};
+}
+
+}  // namespace
+
+void CourseWindow::Start(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, double heading_rad) {
   started_ = true;
   p0_ = p;
   h0_ = heading_rad;
   dh_min_ = dh_max_ = 0.0;
-  forward_sum_ = forward;
+  tilt_min_ = tilt_max_ = BodyTilt(R);
+  forward_sum_ = R.col(0);
 }
 
 bool CourseWindow::Add(const GnssFilterConfig& config,
                        const Eigen::Vector3d& p,
-                       const Eigen::Vector3d& forward,
+                       const Eigen::Matrix3d& R,
                        CourseSample* sample) {
   const auto wrap = [](double a) { return std::remainder(a, 2.0 * glio::units::kPi); };
+  const Eigen::Vector3d forward = R.col(0);
   const double heading = std::atan2(forward.y(), forward.x());
   const double dh = started_ ? wrap(heading - h0_) : 0.0;
   dh_min_ = std::min(dh_min_, dh);
   dh_max_ = std::max(dh_max_, dh);
   if (!started_ || dh_max_ - dh_min_ > config.course_max_turn_rad) {
     // A new window here: the first sample, or the window turned (its crab would be the lever's).
-    Start(p, forward, heading);
+    Start(p, R, heading);
     return false;
   }
+  const Eigen::Vector2d tilt = BodyTilt(R);
+  tilt_min_ = tilt_min_.cwiseMin(tilt);
+  tilt_max_ = tilt_max_.cwiseMax(tilt);
   forward_sum_ += forward;
   const Eigen::Vector3d d = p - p0_;
   const double horizontal = d.head<2>().norm();
@@ -320,7 +339,11 @@ bool CourseWindow::Add(const GnssFilterConfig& config,
   sample->heading_rad = std::atan2(f.y(), f.x());
   sample->crab_rad = wrap(std::atan2(d.y(), d.x()) - sample->heading_rad);
   sample->climb_rad = std::atan2(d.z(), horizontal) - std::atan2(f.z(), f.head<2>().norm());
-  Start(p, forward, heading);
+  // The lever's sway by the window's roll (crab) and pitch (climb) spread (gnss_filter.h).
+  const Eigen::Vector2d sway = config.course_lever_m * (tilt_max_ - tilt_min_) / horizontal;
+  sample->crab_sigma_rad = std::hypot(config.course_sigma_rad, sway.x());
+  sample->climb_sigma_rad = std::hypot(config.course_sigma_rad, sway.y());
+  Start(p, R, heading);
   return true;
 }
 

@@ -94,17 +94,23 @@ struct GnssFilterConfig {
   double odometry_yaw_sigma_rad = 0.0;
   // The course window (CourseWindow): a straight stretch of the odometry's body track at least
   // this long whose heading stays within course_max_turn_rad, and the 1-sigma of the vehicle's
-  // crab over it. The crab of a point a lever l ahead of the wheels' no-slip axle is l dh / d
-  // over a window of length d turning by dh (rigid-body kinematics): with l <= 1 m (an
-  // assumption: the body origin within a small orchard vehicle's length of its axle), 5 m and
-  // 1 deg bound it by 0.2 deg, taken as the 1-sigma (the tyres' sideslip on a straight, level
-  // row is far smaller: Dissanayake et al. 2001). The same 1-sigma for the climb: the chassis
-  // pitch follows the ground averaged over its wheelbase, so the window's mean pitch differs
-  // from its chord's slope by the end pitches' difference times wheelbase / d (an assumption:
-  // pitch excursions within 1 deg, a wheelbase within a fifth of the window).
+  // crab and climb over it. The body origin sits a lever r from the wheels' no-slip contact, so
+  // over a window of length d its chord differs from the contact's by (R_end - R_start) r, at
+  // most |r| dA / d for an attitude change dA (rigid-body kinematics). With |r| <= course_lever_m
+  // (an assumption: the body origin within a small orchard vehicle's length of its axle, 1 m),
+  // the heading's 1 deg over 5 m bounds the crab by 0.2 deg, taken as the 1-sigma floor (the
+  // tyres' sideslip on a straight, level row is far smaller: Dissanayake et al. 2001). On rough
+  // ground the body also rolls and pitches: the spread of its roll over the window sways the
+  // origin sideways (crab), the spread of its pitch lifts it (climb), each adding
+  // course_lever_m * spread / d in quadrature (CourseSample's sigmas). The climb's other error,
+  // the chassis pitch averaging the ground over its wheelbase so that the mean pitch differs
+  // from the chord's slope by the end pitches' difference times wheelbase / d, is inside the
+  // same term for a wheelbase within the lever. (bumpy, 0.15 m bumps every 4 m, seed 1: the one
+  // window that stays straight gets 0.90 deg for its crab and 1.96 deg for its climb.)
   double course_window_m = 5.0;
   double course_max_turn_rad = 1.0 * glio::units::kDegToRad;
   double course_sigma_rad = 0.2 * glio::units::kDegToRad;
+  double course_lever_m = 1.0;
   double course_gate_chi2 = 10.83;  // chi^2(1 DoF) at 99.9 %
   double gate_chi2 = 16.27;         // chi^2(3 DoF) at 99.9 %
   double displacement_window_s = 1.0;
@@ -119,31 +125,37 @@ enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement 
 const char* ToString(GnssDecision d);
 
 // What a straight window of the odometry's body track says (rad): its course minus its mean
-// heading (crab) and its slope minus its mean pitch (climb), the window's mean heading.
+// heading (crab) and its slope minus its mean pitch (climb), the window's mean heading, and the
+// 1-sigma of each (GnssFilterConfig::course_sigma_rad and the window's own attitude spread).
 struct CourseSample {
   double crab_rad = 0.0;
   double climb_rad = 0.0;
   double heading_rad = 0.0;
+  double crab_sigma_rad = 0.0;
+  double climb_sigma_rad = 0.0;
 };
 
 // Straight windows of the odometry's body track for GnssFilter::UpdateCourse: fed the body's
-// position and forward axis (x; odometry frame) once per sweep, it returns true and the window's
+// position and attitude (odometry frame) once per sweep, it returns true and the window's
 // CourseSample when the body has moved course_window_m horizontally with the heading within
 // course_max_turn_rad; a window that turns more starts again.
 class CourseWindow {
  public:
   bool Add(const GnssFilterConfig& config,
            const Eigen::Vector3d& p_odom_m,
-           const Eigen::Vector3d& forward_odom,
+           const Eigen::Matrix3d& R_odom_body,
            CourseSample* sample);
 
  private:
-  void Start(const Eigen::Vector3d& p, const Eigen::Vector3d& forward, double heading_rad);
+  void Start(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, double heading_rad);
   bool started_ = false;
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
   double h0_ = 0.0;
   double dh_min_ = 0.0;
   double dh_max_ = 0.0;
+  // Extremes of the body's roll and pitch in the window (rad).
+  Eigen::Vector2d tilt_min_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tilt_max_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d forward_sum_ = Eigen::Vector3d::Zero();
 };
 

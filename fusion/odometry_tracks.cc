@@ -114,7 +114,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   // frame into the straight-window constraint.
   const Eigen::Isometry3d T_ob = observer_.nav.T_world_body();
   CourseSample sample;
-  if (course_window_.Add(filter_.config(), T_ob.translation(), T_ob.linear().col(0), &sample)) {
+  if (course_window_.Add(filter_.config(), T_ob.translation(), T_ob.linear(), &sample)) {
     filter_.UpdateCourse(sample);
   }
   gnss_counts_.course_updates = filter_.course_updates();

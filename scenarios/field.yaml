@@ -73,16 +73,21 @@ gnss:
     probability: 0.1           # assumption: per refix with marginal geometry (Hou et al. 2016)
   nlos:
     max_reflector_distance_m: 20.0  # reflections off trunks and crowns (Groves 2013, ch. 10)
+fusion:
+  # The rig is calibrated targetless (lidar.extrinsic_error above): the filter estimates the
+  # track rotation that calibration error leaves, with a prior of 1 deg per axis, about 2 sigma
+  # of the < 0.04 rad residuals of Jiao et al. 2019 (fusion/config.h).
+  gnss_odometry_yaw_sigma_deg: 1.0
 run:
   modes: [glio, lio, lo, gnss]
 expect:                        # test bounds ~2.5x the seed-1 result (glio 0.063 m, lio 0.030 m,
                                # lo 0.040 m), not targets: the effects are not tuned to them
-  # glio: the anchored ATE (its headline), 0.111 m / 0.202 deg at seed 1 with gnss_fusion:
+  # glio: the anchored ATE (its headline), 0.098 m / 0.199 deg at seed 1 with gnss_fusion:
   # filter (lio 0.723 m / 0.251 deg anchored; gnss 0.247 m). The LiDAR mount error conjugates the
-  # registered poses: the track turns by 0.48 deg and sinks by 0.34 deg while the heading stays;
-  # the GNSS filter's track rotation (straight windows of the track, the non-holonomic
-  # constraint, and the fixes) takes it back (fusion/gnss_filter.h; before it, T_W_G fitted to
-  # the turned track and glio got 0.714 m). glio's bounds: 0.3 m, below GNSS alone at seed 1,
+  # registered poses: the track turns by 0.49 deg and sinks by 0.33 deg while the heading stays;
+  # the GNSS filter's track rotation, estimated from straight windows of the track (the
+  # non-holonomic constraint), takes it back (fusion/gnss_filter.h; held as registered, T_W_G
+  # fits the turned track and glio gets 0.714 m). glio's bounds: 0.3 m, below GNSS alone at seed 1,
   # and 0.5 deg, ~2.5x its rotation. lio: the posyaw-aligned ATE, 0.164 m (se3: 0.030 m).
   glio: {ate_trans_rmse_m_max: 0.3, ate_rot_rmse_deg_max: 0.5, row_switches_max: 0}
   lio: {ate_trans_rmse_m_max: 0.25, ate_rot_rmse_deg_max: 1.5, row_switches_max: 0}

@@ -263,7 +263,8 @@ struct MountYawDrive {
                     kRegCov, lever);
       if (std::fmod(t + 1e-6, 5.0) < 0.1) filter.AddDrift(Drift(0.001, 0.001 * kDegToRad), p_odom);
       CourseSample sample;
-      if (course && window.Add(filter.config(), Turned(body), Eigen::Vector3d::UnitX(), &sample)) {
+      if (course &&
+          window.Add(filter.config(), Turned(body), Eigen::Matrix3d::Identity(), &sample)) {
         course_updates += filter.UpdateCourse(sample) ? 1 : 0;
       }
     }
@@ -314,11 +315,14 @@ TEST(GnssFilter, AHeadingErrorIsCorrectedAsHeadingNotAsTrackYaw) {
     d.filter.Update(d.t, truth, odom, Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02,
                     kRegCov);
     CourseSample sample;
-    const Eigen::Vector3d forward(std::cos(err), std::sin(err), 0.0);
-    if (window.Add(d.filter.config(), odom, forward, &sample)) d.filter.UpdateCourse(sample);
+    const Eigen::Matrix3d attitude = Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()).matrix();
+    if (window.Add(d.filter.config(), odom, attitude, &sample)) d.filter.UpdateCourse(sample);
   }
   EXPECT_GT(d.filter.course_updates(), 4);
-  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * kDegToRad);
+  // psi_c takes at least 90 % of it. The fixes see the sum psi_g + psi_c + psi_e and the
+  // windows psi_e = 0; what splits the sum between psi_c and psi_g is their priors and the
+  // drift (94 % to psi_c here: the fixes leave psi_e, a consider state, to the windows).
+  EXPECT_NEAR(d.filter.x()(7), -err, 0.1 * err);
   EXPECT_LT(std::abs(d.filter.track_yaw_rad()), 0.05 * kDegToRad);
 }
 
@@ -333,7 +337,7 @@ void LevelDriveWithWindows(double duration_s, Odom odom, Gnss gnss, GnssFilter* 
               kRegCov);
     if (std::fmod(t + 1e-6, 5.0) < 0.1) f->AddDrift(Drift(0.001, 0.001 * kDegToRad), odom(truth));
     CourseSample sample;
-    if (window.Add(f->config(), odom(truth), Eigen::Vector3d::UnitX(), &sample)) {
+    if (window.Add(f->config(), odom(truth), Eigen::Matrix3d::Identity(), &sample)) {
       f->UpdateCourse(sample);
     }
   }
@@ -376,16 +380,19 @@ TEST(CourseWindow, StraightWindowsGiveTheirCrabAndClimbAndTurningOnesNone) {
     const double crab = crab_deg * kDegToRad;
     const double climb = -0.5 * crab;  // the track sinking or climbing against a level body
     const double heading = 0.4;        // driving north-east, the track crabbing by `crab`
-    const Eigen::Vector3d forward(std::cos(heading), std::sin(heading), 0.0);
+    const Eigen::Matrix3d attitude = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).matrix();
     int windows = 0;
     for (int k = 0; k <= 120; ++k) {
       const double s = 0.1 * k;
       const Eigen::Vector3d p(s * std::cos(heading + crab), s * std::sin(heading + crab),
                               s * std::tan(climb));
       CourseSample out;
-      if (w.Add(c, p, forward, &out)) {
+      if (w.Add(c, p, attitude, &out)) {
         ++windows;
         EXPECT_NEAR(out.crab_rad, crab, 1e-9) << "crab " << crab_deg;
+        // A level body: the sigmas are the floor.
+        EXPECT_DOUBLE_EQ(out.crab_sigma_rad, c.course_sigma_rad);
+        EXPECT_DOUBLE_EQ(out.climb_sigma_rad, c.course_sigma_rad);
         EXPECT_NEAR(out.climb_rad, climb, 1e-9) << "crab " << crab_deg;
         EXPECT_NEAR(out.heading_rad, heading, 1e-9);
       }
@@ -400,11 +407,55 @@ TEST(CourseWindow, StraightWindowsGiveTheirCrabAndClimbAndTurningOnesNone) {
     const double r = 12.0 / (0.5 * glio::units::kPi);
     CourseSample out;
     windows += w.Add(c, Eigen::Vector3d(r * std::sin(a), r * (1.0 - std::cos(a)), 0.0),
-                     Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), &out)
+                     Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(), &out)
                    ? 1
                    : 0;
   }
   EXPECT_EQ(windows, 0);
+}
+
+// A straight drive along x over bumps: the bumpy scenario's ground (0.15 m every 4 m) under a
+// chassis of 0.6 m wheelbase, whose pitch follows the ground over it, rolling by 5 deg over
+// bumps 3.3 m apart under one track, the body origin 0.5 m above the ground. No mount error:
+// the windows' crab and climb are only the lever's sway. Returns the filter's track rotation
+// (yaw, roll, pitch; rad) after 60 m of windows.
+Eigen::Vector3d TrackRotationOverBumps(double lever_m) {
+  GnssFilterConfig c;
+  c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
+  c.course_lever_m = lever_m;
+  GnssFilter f(c);
+  f.Initialize(0.0);
+  const double pi = glio::units::kPi;
+  const auto ground = [pi](double s) { return 0.15 * std::sin(2.0 * pi * s / 4.0); };
+  CourseWindow window;
+  for (int k = 0; k <= 600; ++k) {
+    const double s = 0.1 * k;
+    const double wheelbase = 0.6;
+    const double rear = ground(s - 0.5 * wheelbase);
+    const double front = ground(s + 0.5 * wheelbase);
+    const double elevation = std::atan2(front - rear, wheelbase);
+    const double roll = 5.0 * kDegToRad * std::sin(2.0 * pi * s / 3.3 + 1.0);
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(-elevation, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    const Eigen::Vector3d body =
+        Eigen::Vector3d(s, 0.0, 0.5 * (front + rear)) + R * Eigen::Vector3d(0.0, 0.0, 0.5);
+    CourseSample sample;
+    if (window.Add(c, body, R, &sample)) {
+      if (lever_m > 0.0) {
+        EXPECT_GT(sample.climb_sigma_rad, c.course_sigma_rad);
+      }
+      f.UpdateCourse(sample);
+    }
+  }
+  return {f.track_yaw_rad(), f.track_tilt_rad().x(), f.track_tilt_rad().y()};
+}
+
+TEST(GnssFilter, BodySwayOnRoughGroundDoesNotTurnOrTiltTheTrack) {
+  // The windows' sigmas grow with the roll and pitch spread: the track stays as it is.
+  EXPECT_LT(TrackRotationOverBumps(1.0).cwiseAbs().maxCoeff(), 0.05 * kDegToRad);
+  // Without the sway term (the fixed 0.2 deg floor alone) the same windows turn it.
+  EXPECT_GT(TrackRotationOverBumps(0.0).cwiseAbs().maxCoeff(), 0.2 * kDegToRad);
 }
 
 TEST(GnssFilter, CourseGateDropsASideslipWindow) {
@@ -412,9 +463,11 @@ TEST(GnssFilter, CourseGateDropsASideslipWindow) {
   c.odometry_yaw_sigma_rad = 1.0 * kDegToRad;
   GnssFilter f(c);
   f.Initialize(0.0);
-  for (int k = 0; k < 20; ++k) EXPECT_TRUE(f.UpdateCourse(CourseSample{}));
+  CourseSample level;  // a straight, level window without crab
+  level.crab_sigma_rad = level.climb_sigma_rad = c.course_sigma_rad;
+  for (int k = 0; k < 20; ++k) EXPECT_TRUE(f.UpdateCourse(level));
   // After 20 windows of no crab psi_e is known to 0.05 deg: a 3 deg crab is a sideslip.
-  CourseSample slip;
+  CourseSample slip = level;
   slip.crab_rad = 3.0 * kDegToRad;
   EXPECT_FALSE(f.UpdateCourse(slip));
   EXPECT_EQ(f.course_rejected(), 1);
