@@ -18,14 +18,14 @@ void Feeder::Call(Slot* slot, double t_s, const Fn& add) {
   Estimator& estimator = *slot->target.estimator;
   const fusion::Odometry* core = estimator.Core();
   const bool count = core != nullptr && static_cast<bool>(slot->target.observe_faults);
-  fusion::FaultCounters before;
-  if (count) before = core->Faults();
+  CoreCounters before;
+  if (count) before = {core->Faults(), core->GnssCounts()};
   const Clock::time_point f0 = Clock::now();
   add(estimator);
   const double dt = glio::SecondsSince(f0);
   if (slot->target.fusion_wall_s != nullptr) *slot->target.fusion_wall_s += dt;
   fusion_s_ += dt;
-  if (count) slot->target.observe_faults(t_s, before, core->Faults());
+  if (count) slot->target.observe_faults(t_s, before, {core->Faults(), core->GnssCounts()});
 }
 
 // The fix as the run saw it, with the core's health decision (a GLIO core in a mode that uses

@@ -19,9 +19,16 @@
 
 namespace feed {
 
-// After a GLIO core took a message published at t_s: its fault counters before and after.
-using FaultObserver = std::function<void(
-    double t_s, const fusion::FaultCounters& before, const fusion::FaultCounters& after)>;
+// What a GLIO core has counted: its faults and what it did with the fixes (the GNSS filter's
+// rejections are there).
+struct CoreCounters {
+  fusion::FaultCounters faults;
+  fusion::GnssCounters gnss;
+};
+
+// After a GLIO core took a message published at t_s: its counters before and after.
+using FaultObserver =
+    std::function<void(double t_s, const CoreCounters& before, const CoreCounters& after)>;
 
 // One estimator the feeder serves and where it records what it saw.
 struct FeedTarget {

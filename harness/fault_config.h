@@ -53,9 +53,12 @@ struct FaultConfig {
   double jump_s = 0.5;       // clock_jump
   double probability = 1.0;  // message_drop/duplicate/reorder
   // Per-fault bounds for every mode run (< 0: not checked): the largest error from the fault's
-  // start to 5 s after its end, and the time after its end until the error is back.
+  // start to 5 s after its end, the time after its end until the error is back, and the fewest
+  // detections (messages its detector counted, report.json faults.injected.N.detected) for a
+  // mode that reads the faulted sensor: a fault the core must report, not only ride out.
   double max_error_m = -1.0;
   double recovery_s_max = -1.0;
+  int detected_min = -1;
 };
 
 template <class V>
@@ -88,6 +91,7 @@ void VisitFields(FaultConfig& c, V& v) {
   v.Value("probability", &c.probability, 0.0, 1.0);
   v.Value("max_error_m", &c.max_error_m, -1.0, 1.0e4);
   v.Value("recovery_s_max", &c.recovery_s_max, -1.0, 1.0e5);
+  v.Value("detected_min", &c.detected_min, -1, 1000000000);
 }
 
 // Cross-field rules: each fault within the run, with a magnitude that makes it a fault.

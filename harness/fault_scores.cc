@@ -10,39 +10,62 @@ namespace harness {
 
 namespace {
 
-// A counter of fusion::FaultCounters, by its report.json name.
+// One of the core's counters, by its report.json name (faults.<name>).
 struct Counter {
   const char* name;
-  int fusion::FaultCounters::*value;
+  int (*read)(const feed::CoreCounters&);
 };
 
-// The core's counters that detect a fault of this kind (none: no detector in the core).
+template <int fusion::FaultCounters::*kMember>
+int FaultCount(const feed::CoreCounters& c) {
+  return c.faults.*kMember;
+}
+
+template <int fusion::GnssCounters::*kMember>
+int GnssCount(const feed::CoreCounters& c) {
+  return c.gnss.*kMember;
+}
+
+// The core's counters that detect a fault of this kind (none: no detector in the core). A GNSS
+// fault is caught by the 5 m health check (gnss_jumps) or, with gnss_fusion: filter, by the
+// filter's innovation and displacement gates (fusion/gnss_filter.h): a false fix a few
+// decimetres off passes the health check and is rejected there.
 std::vector<Counter> DetectingCounters(const FaultConfig& f) {
   using C = fusion::FaultCounters;
+  using G = fusion::GnssCounters;
+  const std::vector<Counter> gnss = {
+      {"gnss_jumps", &FaultCount<&C::gnss_jumps>},
+      {"gnss_rejected_innovation", &GnssCount<&G::rejected_innovation>},
+      {"gnss_rejected_displacement", &GnssCount<&G::rejected_displacement>}};
   switch (f.kind) {
     case FaultKind::kGnssJump:
     case FaultKind::kGnssFalseFix:
-      return {{"gnss_jumps", &C::gnss_jumps}};
+      return gnss;
     case FaultKind::kImuGap:
-      return {{"imu_gaps", &C::imu_gaps}};
+      return {{"imu_gaps", &FaultCount<&C::imu_gaps>}};
     case FaultKind::kClockJump:
     case FaultKind::kMessageDrop:
     case FaultKind::kMessageDuplicate:
     case FaultKind::kMessageReorder:
       switch (f.sensor) {
         case FaultSensor::kImu:
-          return {{"out_of_order_imu", &C::out_of_order_imu}, {"imu_gaps", &C::imu_gaps}};
-        case FaultSensor::kGnss:
-          return {{"out_of_order_gnss", &C::out_of_order_gnss}, {"gnss_jumps", &C::gnss_jumps}};
+          return {{"out_of_order_imu", &FaultCount<&C::out_of_order_imu>},
+                  {"imu_gaps", &FaultCount<&C::imu_gaps>}};
+        case FaultSensor::kGnss: {
+          std::vector<Counter> list = {{"out_of_order_gnss", &FaultCount<&C::out_of_order_gnss>}};
+          list.insert(list.end(), gnss.begin(), gnss.end());
+          return list;
+        }
         case FaultSensor::kLidar:
-          return {{"out_of_order_scans", &C::out_of_order_scans}, {"lidar_gaps", &C::lidar_gaps}};
+          return {{"out_of_order_scans", &FaultCount<&C::out_of_order_scans>},
+                  {"lidar_gaps", &FaultCount<&C::lidar_gaps>}};
       }
       return {};
     case FaultKind::kImuSpike:
     case FaultKind::kImuSaturation:
-      return {{"imu_inconsistent", &C::imu_inconsistent}};
+      return {{"imu_inconsistent", &FaultCount<&C::imu_inconsistent>}};
     case FaultKind::kLidarBlackout:
-      return {{"lidar_gaps", &C::lidar_gaps}};
+      return {{"lidar_gaps", &FaultCount<&C::lidar_gaps>}};
     case FaultKind::kLidarPartial:
       return {};
   }
@@ -50,9 +73,9 @@ std::vector<Counter> DetectingCounters(const FaultConfig& f) {
 }
 
 // The sum of the counters DetectorOf names.
-int Relevant(const FaultConfig& f, const fusion::FaultCounters& c) {
+int Relevant(const FaultConfig& f, const feed::CoreCounters& c) {
   int sum = 0;
-  for (const Counter& k : DetectingCounters(f)) sum += c.*k.value;
+  for (const Counter& k : DetectingCounters(f)) sum += k.read(c);
   return sum;
 }
 
@@ -76,8 +99,8 @@ FaultTally::FaultTally(const std::vector<FaultConfig>& faults, fusion::Mode mode
     : faults_(faults), mode_(mode), detected_(faults.size(), 0) {}
 
 void FaultTally::Observe(double t_s,
-                         const fusion::FaultCounters& before,
-                         const fusion::FaultCounters& after) {
+                         const feed::CoreCounters& before,
+                         const feed::CoreCounters& after) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultConfig& f = faults_[i];
     if (t_s < f.start_s || t_s > f.start_s + f.duration_s + kDetectionGrace_s) continue;
@@ -157,6 +180,14 @@ void AddInjectionReport(const std::vector<InjectedFault>& injected,
             "{}: faults.{} ({}) recovery_s = {} exceeds {:.4g}", mode, i, ToString(f.kind),
             score.recovery_s ? fmt::format("{:.4g}", *score.recovery_s) : std::string("never"),
             f.recovery_s_max));
+      }
+    }
+    if (f.detected_min >= 0 && reads) {
+      const bool ok = detected.at(i) >= f.detected_min;
+      j["detected_min"] = {{"min", f.detected_min}, {"passed", ok}};
+      if (!ok) {
+        failed->push_back(fmt::format("{}: faults.{} ({}) detected = {} is below {}", mode, i,
+                                      ToString(f.kind), detected.at(i), f.detected_min));
       }
     }
     total_injected += injected[i].messages;

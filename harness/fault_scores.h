@@ -1,5 +1,5 @@
 // Injected versus detected: for each injected fault, what the fusion core counted inside the
-// fault's window (its own FaultCounters, read after every message), the largest error and the
+// fault's window (its fault and GNSS counters, read after every message), the largest error and the
 // recovery time after the fault. "injected 30, detected 28" reads: the fault acted on 30
 // messages and the core flagged 28 (e.g. fixes rejected by its GNSS health check).
 #pragma once
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "feed/feeder.h"
 #include "fusion/config.h"
 #include "fusion/odometry.h"
 #include "harness/faults.h"
@@ -38,7 +39,7 @@ class FaultTally {
  public:
   FaultTally(const std::vector<FaultConfig>& faults, fusion::Mode mode);
   // After the core has taken a message published at t_s, with its counters before and after.
-  void Observe(double t_s, const fusion::FaultCounters& before, const fusion::FaultCounters& after);
+  void Observe(double t_s, const feed::CoreCounters& before, const feed::CoreCounters& after);
   const std::vector<int>& detected() const { return detected_; }
 
  private:

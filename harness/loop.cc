@@ -133,8 +133,8 @@ void AddToFeeder(bool tally, std::vector<Core>* cores, feed::Feeder* feeder) {
     feed::FeedTarget target{c.estimator.get(), &c.run.gnss, &c.run.fusion_wall_s, {}};
     if (tally && c.tally) {
       FaultTally* fault_tally = c.tally.get();
-      target.observe_faults = [fault_tally](double t_s, const fusion::FaultCounters& before,
-                                            const fusion::FaultCounters& after) {
+      target.observe_faults = [fault_tally](double t_s, const feed::CoreCounters& before,
+                                            const feed::CoreCounters& after) {
         fault_tally->Observe(t_s, before, after);
       };
     }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "harness/fault_scores.h"
@@ -217,8 +218,8 @@ TEST(Faults, ValidateNamesTheFaultAndKey) {
 TEST(FaultScores, TallyCountsTheCoreInsideTheWindowOnly) {
   const FaultConfig gap = Fault(FaultKind::kImuGap, 2.0, 0.5);
   FaultTally tally({gap}, fusion::Mode::kLio);
-  fusion::FaultCounters before, after;
-  after.imu_gaps = 1;
+  feed::CoreCounters before, after;
+  after.faults.imu_gaps = 1;
   tally.Observe(1.0, before, after);  // before the window: not this fault's
   tally.Observe(2.6, before, after);  // first sample after the gap, within the grace
   tally.Observe(9.0, before, after);  // long after
@@ -226,6 +227,42 @@ TEST(FaultScores, TallyCountsTheCoreInsideTheWindowOnly) {
   FaultTally lo({gap}, fusion::Mode::kLo);  // lo never reads the IMU
   lo.Observe(2.6, before, after);
   EXPECT_EQ(lo.detected().at(0), 0);
+}
+
+TEST(FaultScores, AFalseFixIsDetectedByTheGnssFiltersGates) {
+  // A false fix a few decimetres off passes the 5 m health check: the filter's innovation and
+  // displacement rejections are its detections.
+  FaultConfig ff = Fault(FaultKind::kGnssFalseFix, 2.0, 1.0);
+  EXPECT_EQ(DetectorOf(ff), "gnss_jumps+gnss_rejected_innovation+gnss_rejected_displacement");
+  FaultTally tally({ff}, fusion::Mode::kGlio);
+  feed::CoreCounters before, after;
+  after.gnss.rejected_innovation = 3;
+  after.gnss.rejected_displacement = 1;
+  after.gnss.accepted = 5;  // not a detection
+  tally.Observe(2.5, before, after);
+  EXPECT_EQ(tally.detected().at(0), 4);
+  FaultTally lio({ff}, fusion::Mode::kLio);  // lio never reads GNSS
+  lio.Observe(2.5, before, after);
+  EXPECT_EQ(lio.detected().at(0), 0);
+
+  // detected_min fails the run below it, for the modes that read the sensor only.
+  ff.detected_min = 5;
+  const std::vector<InjectedFault> injected = {{ff, 10}};
+  const std::vector<reports::ErrorRow> no_rows;
+  std::vector<std::string> failed;
+  nlohmann::ordered_json json;
+  AddInjectionReport(injected, tally.detected(), no_rows, "glio", fusion::Mode::kGlio, &json,
+                     &failed);
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0], "glio: faults.0 (gnss_false_fix) detected = 4 is below 5");
+  EXPECT_FALSE(json["injected"][0]["detected_min"]["passed"].get<bool>());
+  failed.clear();
+  AddInjectionReport(injected, lio.detected(), no_rows, "lio", fusion::Mode::kLio, &json, &failed);
+  EXPECT_TRUE(failed.empty());
+  ff.detected_min = 4;
+  AddInjectionReport({{ff, 10}}, tally.detected(), no_rows, "glio", fusion::Mode::kGlio, &json,
+                     &failed);
+  EXPECT_TRUE(failed.empty());
 }
 
 TEST(FaultScores, ErrorBoundAndRecoveryTime) {
