@@ -44,6 +44,12 @@ class GroundClassifier {
   // Unit normal (pointing up) of a point of the classified scan if it is ground, else zero.
   // Points outside the classified area are not ground.
   Eigen::Vector3f NormalAt(const Eigen::Vector3f& p_world) const;
+  // NormalAt of point i of the last Estimate's `points_world` (= p_world), from the
+  // classification Estimate already made instead of classifying the point again.
+  Eigen::Vector3f NormalOf(std::size_t i, const Eigen::Vector3f& p_world) const {
+    if (is_ground_[i] == 0) return Eigen::Vector3f::Zero();
+    return normals_[static_cast<std::size_t>(CoarseIndex(p_world))];
+  }
 
   std::size_t NumGroundPoints() const { return num_ground_; }
   // Normal of the whole scan's ground plane: up if its ground points fix none, zero if steeper

@@ -72,7 +72,7 @@ struct Odometry::Impl {
   ScanRecord BeginRecord(const PointCloud& cloud, double t_end);
   // Out-of-order sweeps (recorded, false) and lost sweeps (kFaultLidarGap).
   bool CheckSweepOrder(const PointCloud& cloud, double t_end, double t_prev, ScanRecord* rec);
-  // Sec. 2.1 (1): filtered points (idx_filtered_) and the map-resolution subsample (idx_map_).
+  // Sec. 2.1 (1): the filtered scan's map-resolution subsample (idx_map).
   void FilterScan(const PointCloud& cloud, ScanRecord* rec);
   // Sec. 2.3: the sweep's trajectory (Eq. 6, trajectory_) and the GNSS prior (Eq. 7).
   SweepPrior PredictSweep(double t_prev, double t_end, ScanRecord* rec);
@@ -238,7 +238,6 @@ struct Odometry::Impl {
 
   // Reused per-scan buffers (no allocation per point in steady state), apart from the state.
   struct ScanScratch {
-    std::vector<std::uint32_t> idx_filtered;
     std::vector<std::uint32_t> idx_map;
     std::vector<std::uint32_t> idx_reg;
     std::vector<Eigen::Vector3f> source_world;

@@ -67,7 +67,14 @@ void Odometry::Impl::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
   const float min_sq = static_cast<float>(config_.map.min_range_m * config_.map.min_range_m);
   const float max_sq = static_cast<float>(config_.map.max_range_m * config_.map.max_range_m);
   const float half_box = static_cast<float>(0.5 * config_.map.self_box_m);
-  scratch_.idx_filtered.clear();
+  // KISS-ICP: the map takes the scan at 0.5 v, registration uses 1.5 v. Both are done before
+  // deskewing (in L): the sweep's distortion (< 0.1 m) barely changes which point a voxel keeps,
+  // and only the kept points are then deskewed. The filter feeds the subsampling directly (one
+  // pass over the scan; the same kept points as subsampling the filtered list).
+  VoxelSubsampler subsampler(0.5 * config_.map.voxel_size_m, &scratch_.voxel_set,
+                             &scratch_.idx_map);
+  const bool by_ring = cloud.ring.size() == cloud.size();
+  std::size_t kept = 0;
   long nan_points = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_lidar[i];
@@ -79,19 +86,15 @@ void Odometry::Impl::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
     }
     if (std::abs(p.x()) < half_box && std::abs(p.y()) < half_box && std::abs(p.z()) < half_box)
       continue;
-    scratch_.idx_filtered.push_back(static_cast<std::uint32_t>(i));
+    ++kept;
+    subsampler.Offer(static_cast<std::uint32_t>(i), p, by_ring ? cloud.ring[i] : 0);
   }
   if (nan_points > 0) {
     rec->faults |= kFaultNanPoints;
     ++faults_.scans_with_nan;
     faults_.nan_points += nan_points;
   }
-  rec->points_after_filter = scratch_.idx_filtered.size();
-  // KISS-ICP: the map takes the scan at 0.5 v, registration uses 1.5 v. Both are done before
-  // deskewing (in L): the sweep's distortion (< 0.1 m) barely changes which point a voxel keeps,
-  // and only the kept points are then deskewed.
-  VoxelSubsample(cloud.points_lidar, scratch_.idx_filtered, 0.5 * config_.map.voxel_size_m,
-                 &scratch_.voxel_set, &scratch_.idx_map, &cloud.ring);
+  rec->points_after_filter = kept;
   rec->points_map = scratch_.idx_map.size();
 }
 
@@ -122,13 +125,10 @@ Odometry::Impl::SweepPrior Odometry::Impl::PredictSweep(double t_prev,
 
 void Odometry::Impl::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, ScanRecord* rec) {
   // -- Registration-resolution subsample (1.5 v) of the deskewed scan.
-  const std::size_t n_map = scratch_.idx_map.size();
-  scratch_.idx_reg.resize(0);
-  std::vector<std::uint32_t>& all = scratch_.idx_filtered;  // reused as 0..n_map-1
-  all.resize(n_map);
-  for (std::size_t k = 0; k < n_map; ++k) all[k] = static_cast<std::uint32_t>(k);
-  VoxelSubsample(deskewed_world_, all, 1.5 * config_.map.voxel_size_m, &scratch_.voxel_set_reg,
-                 &scratch_.idx_reg);
+  VoxelSubsampler subsampler(1.5 * config_.map.voxel_size_m, &scratch_.voxel_set_reg,
+                             &scratch_.idx_reg);
+  for (std::size_t k = 0; k < deskewed_world_.size(); ++k)
+    subsampler.Offer(static_cast<std::uint32_t>(k), deskewed_world_[k], 0);
   scratch_.source_world.resize(scratch_.idx_reg.size());
   for (std::size_t k = 0; k < scratch_.idx_reg.size(); ++k)
     scratch_.source_world[k] = deskewed_world_[scratch_.idx_reg[k]];
@@ -142,7 +142,7 @@ void Odometry::Impl::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, 
                      static_cast<float>(config_.map.max_range_m));
     scratch_.source_normals.resize(scratch_.source_world.size());
     for (std::size_t k = 0; k < scratch_.source_world.size(); ++k)
-      scratch_.source_normals[k] = ground_.NormalAt(scratch_.source_world[k]);
+      scratch_.source_normals[k] = ground_.NormalOf(scratch_.idx_reg[k], scratch_.source_world[k]);
   }
 }
 

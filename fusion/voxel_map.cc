@@ -29,19 +29,14 @@ void VoxelSet::Grow() {
   for (std::uint64_t k : keys) Insert(k);
 }
 
-bool VoxelSet::Insert(std::uint64_t key) {
-  if (2 * (used_.size() + 1) > table_.size()) Grow();
-  std::uint64_t slot = HashVoxel(key) & mask_;
-  while (true) {
-    const std::uint64_t k = table_[slot];
-    if (k == key) return false;
-    if (k == kEmpty) {
-      table_[slot] = key;
-      used_.push_back(static_cast<std::uint32_t>(slot));
-      return true;
-    }
-    slot = (slot + 1) & mask_;
-  }
+VoxelSubsampler::VoxelSubsampler(double voxel_size_m,
+                                 VoxelSet* set,
+                                 std::vector<std::uint32_t>* indices_out)
+    : inv_(static_cast<float>(1.0 / voxel_size_m)), set_(set), indices_out_(indices_out) {
+  // Expect about as many voxels as the last call kept (steady state: no growth, no allocation).
+  set->Reset(std::max<std::size_t>(indices_out->size(), 1024));
+  indices_out->clear();
+  std::fill(last_key_, last_key_ + kRingSlots, ~0ull);
 }
 
 void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
@@ -50,24 +45,11 @@ void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
                     VoxelSet* set,
                     std::vector<std::uint32_t>* indices_out,
                     const std::vector<std::uint16_t>* rings) {
-  // Expect about as many voxels as the last call kept (steady state: no growth, no allocation).
-  set->Reset(std::max<std::size_t>(indices_out->size(), 1024));
-  indices_out->clear();
-  const float inv = static_cast<float>(1.0 / voxel_size_m);
-  // Last voxel per ring (rings beyond the table share entries: still exact, only fewer skips).
-  constexpr std::size_t kRingSlots = 256;
-  std::uint64_t last_key[kRingSlots];
-  std::fill(last_key, last_key + kRingSlots, ~0ull);
-  const bool by_ring = rings != nullptr && rings->size() == points.size();
-  for (std::uint32_t i : indices_in) {
-    const Eigen::Vector3f& p = points[i];
-    const std::uint64_t key =
-        PackVoxel(FastFloor(p.x() * inv), FastFloor(p.y() * inv), FastFloor(p.z() * inv));
-    // Consecutive points of a ring (or of the input) mostly share a voxel: skip the probe.
-    std::uint64_t& last = last_key[by_ring ? (*rings)[i] % kRingSlots : 0];
-    if (key == last) continue;
-    last = key;
-    if (set->Insert(key)) indices_out->push_back(i);
+  VoxelSubsampler subsampler(voxel_size_m, set, indices_out);
+  if (rings != nullptr && rings->size() == points.size()) {
+    for (std::uint32_t i : indices_in) subsampler.Offer(i, points[i], (*rings)[i]);
+  } else {
+    for (std::uint32_t i : indices_in) subsampler.Offer(i, points[i], 0);
   }
 }
 

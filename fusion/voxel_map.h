@@ -38,8 +38,22 @@ class VoxelSet {
  public:
   // Empties the set, sized for about `expected_keys` keys (it grows when needed).
   void Reset(std::size_t expected_keys);
-  // True if the key was not in the set (and inserts it).
-  bool Insert(std::uint64_t key);
+  // True if the key was not in the set (and inserts it). Inline: the subsampling loops call it
+  // once per point.
+  bool Insert(std::uint64_t key) {
+    if (2 * (used_.size() + 1) > table_.size()) Grow();
+    std::uint64_t slot = HashVoxel(key) & mask_;
+    while (true) {
+      const std::uint64_t k = table_[slot];
+      if (k == key) return false;
+      if (k == kEmpty) {
+        table_[slot] = key;
+        used_.push_back(static_cast<std::uint32_t>(slot));
+        return true;
+      }
+      slot = (slot + 1) & mask_;
+    }
+  }
   std::size_t size() const { return used_.size(); }
 
  private:
@@ -48,6 +62,34 @@ class VoxelSet {
   std::vector<std::uint64_t> table_;
   std::vector<std::uint32_t> used_;
   std::uint64_t mask_ = 0;
+};
+
+// VoxelSubsample one point at a time, for a caller that selects the candidates in its own loop
+// (FilterScan: the filter and the subsampling in one pass over the scan, with no list of the
+// filtered indices in between; the kept points are the same).
+class VoxelSubsampler {
+ public:
+  // Resets `set` and `indices_out` (sized as in the last use: no allocation in steady state).
+  VoxelSubsampler(double voxel_size_m, VoxelSet* set, std::vector<std::uint32_t>* indices_out);
+
+  // Offers point i of ring `ring` (0 without rings): kept if the first of its voxel.
+  void Offer(std::uint32_t i, const Eigen::Vector3f& p, std::uint16_t ring) {
+    const std::uint64_t key =
+        PackVoxel(FastFloor(p.x() * inv_), FastFloor(p.y() * inv_), FastFloor(p.z() * inv_));
+    // Consecutive points of a ring (or of the input) mostly share a voxel: skip the probe.
+    std::uint64_t& last = last_key_[ring % kRingSlots];
+    if (key == last) return;
+    last = key;
+    if (set_->Insert(key)) indices_out_->push_back(i);
+  }
+
+ private:
+  // Last voxel per ring (rings beyond the table share entries: still exact, only fewer skips).
+  static constexpr std::size_t kRingSlots = 256;
+  float inv_;
+  VoxelSet* set_;
+  std::vector<std::uint32_t>* indices_out_;
+  std::uint64_t last_key_[kRingSlots];
 };
 
 // KISS-ICP voxel subsampling: the first point of each voxel of size `voxel_size_m` is kept.
