@@ -93,6 +93,14 @@ SweepPlan BuildSweepPlan(std::string scenario_path,
                          int num_seeds,
                          std::uint64_t base_seed) {
   if (num_seeds < 1) throw glio::InputError(fmt::format("--seeds {}: expected >= 1", num_seeds));
+  // Each run's --seed overrides the scenario's seed key: a varied seed would name its runs after
+  // seed after seed and run the same one.
+  for (const SweepAxis& a : axes) {
+    if (a.key == "seed") {
+      throw glio::InputError(
+          "--vary seed: each run's seed comes from --seed (the first) and --seeds (how many)");
+    }
+  }
   std::set<std::string> keys;
   for (const SweepAxis& a : axes) {
     if (!keys.insert(a.key).second) {

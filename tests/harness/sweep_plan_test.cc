@@ -41,6 +41,15 @@ TEST(SweepPlan, CollidingGridPointsAreRejectedBeforeAnyRun) {
   EXPECT_THROW(BuildSweepPlan("", {}, {a, b}, 1, 1), glio::InputError);
 }
 
+TEST(SweepPlan, AVariedSeedIsRejected) {
+  // Each run's --seed overrides the scenario's seed key: "--vary seed=2,3" would run the first
+  // seed under every name. --seeds varies it.
+  EXPECT_THROW(Plan("seed=2,3"), glio::InputError);
+  const SweepPlan plan = Plan("world.rows=3,4", 2);
+  ASSERT_EQ(plan.runs.size(), 4u);
+  EXPECT_EQ(plan.runs[1].seed, 2u);
+}
+
 TEST(SweepPlan, OverlongFolderNameIsRejected) {
   EXPECT_THROW(Plan("world.rows=" + std::string(300, '1')), glio::InputError);
 }
