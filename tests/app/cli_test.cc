@@ -11,11 +11,8 @@
 
 namespace {
 
+using app_test::CountLines;
 using app_test::RunGlio;
-
-int CountLines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
 
 TEST(GlioCli, VersionAndHelpOfEveryCommandExitZero) {
   const app_test::ProcessResult version = RunGlio("--version");

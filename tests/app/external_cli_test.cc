@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 using app_test::RunGlio;
 using app_test::ScratchDir;
 
-const char* kTiny =
+const char* kTinyNoScene =
     " --set duration_s=5 --set world.rows=2 --set world.row_length_m=10 --no-scene --quiet";
 
 nlohmann::json ReadJson(const fs::path& path) {
@@ -30,7 +30,7 @@ TEST(ExternalCli, ExampleScoredAndBadEstimatorsFailWithTheirReason) {
   const std::string script =
       std::string(GLIO_SOURCE_DIR) + "/scripts/estimators/gnss_dead_reckoning.py";
   const auto r = RunGlio("run scenarios/quick.yaml --mode glio --out '" + dir.string() + "'" +
-                         kTiny + " --external 'dr=" + script +
+                         kTinyNoScene + " --external 'dr=" + script +
                          " {dataset} {out}' --external 'fails=exit 3 # {out}' --external "
                          "'hangs=sleep 20 # {out}' --external-time-limit 1.5 --external "
                          "'garbage=echo 1 2 3 > {out}'");
@@ -64,18 +64,20 @@ TEST(ExternalCli, ExampleScoredAndBadEstimatorsFailWithTheirReason) {
   EXPECT_TRUE(fs::exists(dir / "external" / "dataset" / "gnss.csv"));
 
   const auto bad =
-      RunGlio("run scenarios/quick.yaml --external 'x y=cmd {out}'" + std::string(kTiny));
+      RunGlio("run scenarios/quick.yaml --external 'x y=cmd {out}'" + std::string(kTinyNoScene));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  const auto no_out = RunGlio("run scenarios/quick.yaml --external 'x=cmd'" + std::string(kTiny));
+  const auto no_out =
+      RunGlio("run scenarios/quick.yaml --external 'x=cmd'" + std::string(kTinyNoScene));
   EXPECT_EQ(no_out.exit_code, 2) << no_out.output;
   EXPECT_NE(no_out.output.find("must name {out}"), std::string::npos) << no_out.output;
 }
 
 TEST(ExternalCli, ScoreAddsAnEstimateToARunFolder) {
   const fs::path dir = ScratchDir("score_run");
-  ASSERT_EQ(RunGlio("run scenarios/quick.yaml --mode glio --out '" + dir.string() + "'" + kTiny)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      RunGlio("run scenarios/quick.yaml --mode glio --out '" + dir.string() + "'" + kTinyNoScene)
+          .exit_code,
+      0);
   // The truth itself, shifted by 1 m in x: anchored on the truth it is exact.
   const fs::path shifted = dir.parent_path() / "score_run_shifted.tum";
   {

@@ -3,9 +3,11 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace app_test {
@@ -52,5 +54,21 @@ inline std::filesystem::path ScratchDir(const std::string& name) {
 inline void WriteText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
+
+// The whole file, byte for byte (empty when it cannot be read).
+inline std::string Bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The number of '\n' in `text`.
+inline int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// A short stretch of the quick scenario (its standstill covers the core's default 3 s IMU
+// calibration, which a replay without --config uses).
+inline constexpr const char* kTinyRun =
+    " --set duration_s=4.5 --set world.rows=2 --set world.row_length_m=10 --quiet";
 
 }  // namespace app_test

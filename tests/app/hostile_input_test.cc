@@ -16,22 +16,16 @@
 namespace {
 
 namespace fs = std::filesystem;
+using app_test::CountLines;
+using app_test::kTinyRun;
 using app_test::RunGlio;
 using app_test::ScratchDir;
-
-int CountLines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
 
 // Runs a shell command line from the source directory (for ulimit, trap and timeout).
 app_test::ProcessResult RunShell(const std::string& line) {
   return app_test::RunCommand("cd '" + std::string(GLIO_SOURCE_DIR) + "' && bash -c \"" + line +
                               "\" 2>&1");
 }
-
-// A short stretch of the quick scenario (its standstill covers the 3 s IMU calibration).
-constexpr const char* kTiny =
-    " --set duration_s=4.5 --set world.rows=2 --set world.row_length_m=10 --quiet";
 
 TEST(HostileInput, EchoedNewlinesStayOnOneLine) {
   const auto result = RunGlio("run --print-config --set \"$(printf 'world.rows\\nX=1\\ny')\"");
@@ -64,7 +58,8 @@ TEST(HostileInput, SecondYamlDocumentIsRefused) {
 TEST(HostileInput, OutNamingAFileIsBadInput) {
   const fs::path dir = ScratchDir("hostile_out_file");
   app_test::WriteText(dir / "file", "x");
-  const auto result = RunGlio("run --out '" + (dir / "file").string() + "'" + std::string(kTiny));
+  const auto result =
+      RunGlio("run --out '" + (dir / "file").string() + "'" + std::string(kTinyRun));
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("exists and is not a folder"), std::string::npos) << result.output;
   EXPECT_EQ(CountLines(result.output), 1) << result.output;
@@ -92,7 +87,7 @@ TEST(HostileInput, RecordOntoAFullDiskExitsOneWithoutAPartialBag) {
   const std::string bag = (dir / "full.bag").string();
   // A 256 KiB file-size limit fails the writes like a full disk (SIGXFSZ ignored: EFBIG).
   const auto limited = RunShell("trap '' XFSZ; ulimit -f 256; '" + app_test::GlioPath() +
-                                "' record scenarios/quick.yaml --out '" + bag + "'" + kTiny);
+                                "' record scenarios/quick.yaml --out '" + bag + "'" + kTinyRun);
   EXPECT_EQ(limited.exit_code, 1) << limited.output;
   EXPECT_NE(limited.output.find("full.bag: write failed"), std::string::npos) << limited.output;
   EXPECT_EQ(CountLines(limited.output), 1) << limited.output;
@@ -103,7 +98,7 @@ TEST(HostileInput, ReplayRefusesAFifoScanAndNeverExitsZeroWithoutAnEstimate) {
   const fs::path dir = ScratchDir("hostile_replay");
   const std::string kitti = (dir / "kitti").string();
   const auto rec =
-      RunGlio("record scenarios/quick.yaml --format kitti --out '" + kitti + "'" + kTiny);
+      RunGlio("record scenarios/quick.yaml --format kitti --out '" + kitti + "'" + kTinyRun);
   ASSERT_EQ(rec.exit_code, 0) << rec.output;
   // No usable IMU: every sample far beyond any IMU's range. Dropped, counted, and exit 1.
   {

@@ -15,13 +15,9 @@
 
 namespace {
 
+using app_test::Bytes;
 using app_test::RunGlio;
 using app_test::ScratchDir;
-
-std::string Bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // The MCAP of the TypeScript writer (a robot standing in a room for 4 s).
 std::filesystem::path WriteByMcapCore(const std::filesystem::path& dir) {

@@ -12,23 +12,15 @@
 
 namespace {
 
+using app_test::Bytes;
+using app_test::kTinyRun;
 using app_test::RunGlio;
 using app_test::ScratchDir;
-
-std::string Bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// A short stretch of the quick scenario (its standstill covers the core's default 3 s IMU
-// calibration, which a replay without --config uses).
-constexpr const char* kTiny =
-    " --set duration_s=4.5 --set world.rows=2 --set world.row_length_m=10 --quiet";
 
 TEST(RecordReplayCli, RecordThenReplayWritesARunFolder) {
   const auto dir = ScratchDir("record_replay_cli");
   const std::string bag = (dir / "tiny.bag").string();
-  const auto rec = RunGlio("record scenarios/quick.yaml --out '" + bag + "'" + kTiny);
+  const auto rec = RunGlio("record scenarios/quick.yaml --out '" + bag + "'" + kTinyRun);
   ASSERT_EQ(rec.exit_code, 0) << rec.output;
   EXPECT_NE(rec.output.find("45 scans"), std::string::npos) << rec.output;
   const std::string out = (dir / "run").string();
@@ -61,10 +53,10 @@ TEST(RecordReplayCli, SimOnlyWritesTheKittiFolderOfRecord) {
   const fs::path sim_only = dir / "sim_only";
   const fs::path kitti = dir / "kitti";
   const auto run =
-      RunGlio("run scenarios/quick.yaml --sim-only --out '" + sim_only.string() + "'" + kTiny);
+      RunGlio("run scenarios/quick.yaml --sim-only --out '" + sim_only.string() + "'" + kTinyRun);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const auto rec =
-      RunGlio("record scenarios/quick.yaml --format kitti --out '" + kitti.string() + "'" + kTiny);
+  const auto rec = RunGlio("record scenarios/quick.yaml --format kitti --out '" + kitti.string() +
+                           "'" + kTinyRun);
   ASSERT_EQ(rec.exit_code, 0) << rec.output;
   int files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(kitti)) {
@@ -90,7 +82,7 @@ TEST(RecordReplayCli, BadInputExitsWithTwo) {
   const auto junk = RunGlio("replay '" + (dir / "junk.bag").string() + "' --quiet");
   EXPECT_EQ(junk.exit_code, 2) << junk.output;
   const auto no_dir = RunGlio("record scenarios/quick.yaml --out '" +
-                              (dir / "no" / "such" / "x.bag").string() + "'" + kTiny);
+                              (dir / "no" / "such" / "x.bag").string() + "'" + kTinyRun);
   EXPECT_EQ(no_dir.exit_code, 2) << no_dir.output;
   const auto format = RunGlio("record scenarios/quick.yaml --out x --format zip");
   EXPECT_EQ(format.exit_code, 2) << format.output;

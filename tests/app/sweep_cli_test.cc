@@ -10,7 +10,7 @@
 
 namespace {
 
-int CountLines(const std::filesystem::path& path) {
+int CountFileLines(const std::filesystem::path& path) {
   std::ifstream in(path);
   int n = 0;
   std::string line;
@@ -29,7 +29,7 @@ TEST(GlioSweep, RunsTheGridOnceAndResumes) {
   EXPECT_NE(first.output.find("4 runs done (0 already complete), 0 failed"), std::string::npos)
       << first.output;
   // Header + one row per run (one mode each).
-  EXPECT_EQ(CountLines(out / "sweep.csv"), 5);
+  EXPECT_EQ(CountFileLines(out / "sweep.csv"), 5);
   EXPECT_TRUE(std::filesystem::exists(out / "index.html"));
   EXPECT_TRUE(std::filesystem::exists(out / "sweep.png"));
 

@@ -1,8 +1,12 @@
-// Field-by-field comparison of SensorMessage streams for the dataset tests.
+// Field-by-field comparison of SensorMessage streams for the dataset tests, and the file helpers
+// they share.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "datasets/dataset.h"
@@ -75,6 +79,22 @@ inline std::string ReadError(const std::string& path) {
 
 inline std::string TempPath(const std::string& name) {
   return std::string(GLIO_BINARY_DIR) + "/test_tmp_" + name;
+}
+
+// The whole file, byte for byte (empty when it cannot be read).
+inline std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// `log` written as a KITTI-style folder in a fresh temporary folder `name`; returns its path.
+inline std::string WriteKitti(const std::string& name, const datasets::SensorLog& log) {
+  const std::string dir = TempPath(name);
+  std::filesystem::remove_all(dir);
+  datasets::WriteOptions options;
+  options.format = datasets::DatasetFormat::kKitti;
+  datasets::WriteDataset(dir, log, options);
+  return dir;
 }
 
 }  // namespace glio_test

@@ -13,9 +13,8 @@
 
 namespace {
 
+using glio_test::ReadError;
 using glio_test::TempPath;
-
-std::string ErrorOf(const std::string& path) { return glio_test::ReadError(path); }
 
 TEST(DatasetBadInput, TruncatedBagIsAnError) {
   const datasets::SensorLog log = glio_test::SyntheticLog(0.5, 200, 31);
@@ -25,12 +24,12 @@ TEST(DatasetBadInput, TruncatedBagIsAnError) {
   for (double keep : {0.9, 0.5, 0.1}) {
     std::filesystem::resize_file(path,
                                  static_cast<std::uintmax_t>(static_cast<double>(size) * keep));
-    const std::string error = ErrorOf(path);
+    const std::string error = ReadError(path);
     EXPECT_NE(error.find("truncated"), std::string::npos) << keep << ": " << error;
     EXPECT_NE(error.find(path), std::string::npos) << error;
   }
   std::filesystem::remove(path);
-  EXPECT_NE(ErrorOf(path).find("no such file"), std::string::npos);
+  EXPECT_NE(ReadError(path).find("no such file"), std::string::npos);
 }
 
 TEST(DatasetBadInput, BagWithoutLidarTopicIsAnError) {
@@ -42,7 +41,7 @@ TEST(DatasetBadInput, BagWithoutLidarTopicIsAnError) {
                      log.messages.end());
   const std::string path = TempPath("nolidar.bag");
   datasets::WriteDataset(path, log, {});
-  EXPECT_NE(ErrorOf(path).find("no LiDAR topic"), std::string::npos) << ErrorOf(path);
+  EXPECT_NE(ReadError(path).find("no LiDAR topic"), std::string::npos) << ReadError(path);
   std::filesystem::remove(path);
 }
 

@@ -20,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using glio_test::TempPath;
+using glio_test::WriteKitti;
 
 std::string ErrorOf(const std::string& path, datasets::ReadReport* report = nullptr) {
   try {
@@ -28,16 +29,6 @@ std::string ErrorOf(const std::string& path, datasets::ReadReport* report = null
     return e.what();
   }
   return "";
-}
-
-// A KITTI-style folder of the synthetic log.
-std::string WriteKitti(const std::string& name, const datasets::SensorLog& log) {
-  const std::string dir = TempPath(name);
-  fs::remove_all(dir);
-  datasets::WriteOptions options;
-  options.format = datasets::DatasetFormat::kKitti;
-  datasets::WriteDataset(dir, log, options);
-  return dir;
 }
 
 std::string ReadText(const fs::path& path) {

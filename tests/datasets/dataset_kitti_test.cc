@@ -10,15 +10,7 @@
 
 namespace {
 
-// `log` written as a KITTI-style folder in a fresh temporary folder `name`; returns its path.
-std::string WriteKitti(const char* name, const datasets::SensorLog& log) {
-  const std::string dir = glio_test::TempPath(name);
-  std::filesystem::remove_all(dir);
-  datasets::WriteOptions options;
-  options.format = datasets::DatasetFormat::kKitti;
-  datasets::WriteDataset(dir, log, options);
-  return dir;
-}
+using glio_test::WriteKitti;
 
 TEST(DatasetKitti, RoundTripIsExact) {
   const datasets::SensorLog log = glio_test::SyntheticLog(1.0, 400, 21);

@@ -16,14 +16,9 @@
 namespace {
 
 namespace mcap = datasets::internal::mcap;
+using glio_test::Bytes;
+using glio_test::ReadError;
 using glio_test::TempPath;
-
-std::string ErrorOf(const std::string& path) { return glio_test::ReadError(path); }
-
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 void Put(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
@@ -41,7 +36,7 @@ std::string Recording(const std::string& name, bool lz4) {
 
 #define EXPECT_ERROR(path, text)                                                        \
   do {                                                                                  \
-    const std::string error = ErrorOf(path);                                            \
+    const std::string error = ReadError(path);                                          \
     EXPECT_NE(error.find(text), std::string::npos) << "'" << text << "' in: " << error; \
     EXPECT_EQ(error.rfind((path) + ": ", 0), 0u) << error;                              \
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;                            \
@@ -80,7 +75,7 @@ TEST(DatasetMcapBadInput, ABadFileLeavesNoFileOpen) {
   const auto before = open_files();
   for (std::size_t keep : {good.size() / 2, std::size_t{30}}) {
     Put(path, good.substr(0, keep));
-    for (int i = 0; i < 20; ++i) EXPECT_NE(ErrorOf(path), "");
+    for (int i = 0; i < 20; ++i) EXPECT_NE(ReadError(path), "");
   }
   EXPECT_EQ(open_files(), before);
   std::filesystem::remove(path);
@@ -95,7 +90,7 @@ TEST(DatasetMcapBadInput, ChunkCrcMismatchIsAnError) {
     std::string bytes = good;
     bytes[good.size() / 2] = static_cast<char>(bytes[good.size() / 2] ^ 0x01);
     Put(path, bytes);
-    const std::string error = ErrorOf(path);
+    const std::string error = ReadError(path);
     EXPECT_NE(error.find(": Chunk record: "), std::string::npos) << error;
     if (!lz4) {
       EXPECT_NE(error.find("CRC 0x"), std::string::npos) << error;
@@ -150,5 +145,7 @@ TEST(DatasetMcapBadInput, EncodingsThatAreNotRos2AreErrors) {
   EXPECT_ERROR(big_endian, "CDR encapsulation 00 00: expected 00 01 (little-endian CDR");
   for (const std::string& p : {json, ros1, cut, big_endian}) std::filesystem::remove(p);
 }
+
+#undef EXPECT_ERROR
 
 }  // namespace

@@ -17,14 +17,10 @@
 
 namespace {
 
+using glio_test::Bytes;
 using glio_test::ExpectSameMessages;
 using glio_test::SyntheticLog;
 using glio_test::TempPath;
-
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 datasets::WriteOptions Mcap(bool lz4 = false, bool zstd = false) {
   datasets::WriteOptions options;

@@ -25,14 +25,14 @@ fs::path Scratch(const std::string& name) {
   return dir;
 }
 
-SweepPlan Plan() {
+SweepPlan QuickGridPlan() {
   return BuildSweepPlan("scenarios/quick.yaml", {"duration_s=4"},
                         {ParseVary("gnss.rate_hz=5,10"), ParseVary("world.rows=2,3,4")}, 2, 7);
 }
 
 TEST(SweepPlanFile, RoundTripGivesTheSameRuns) {
   const fs::path dir = Scratch("sweep_plan_file");
-  const SweepPlan plan = Plan();
+  const SweepPlan plan = QuickGridPlan();
   WriteSweepPlanFile(plan, "quick", dir.string());
   const StoredSweep back = ReadSweepPlanFile(dir.string());
   EXPECT_EQ(back.title, "quick");
@@ -62,7 +62,7 @@ TEST(SweepPlanFile, MissingOrMalformedNamesTheFile) {
 }
 
 TEST(SweepManifest, OneLinePerRunWithTheExactRunArguments) {
-  const SweepPlan plan = Plan();
+  const SweepPlan plan = QuickGridPlan();
   const std::string text = FormatManifest(plan, "/shared/sw/runs", 4);
   std::istringstream in(text);
   std::string line;

@@ -24,7 +24,7 @@ int CountNonBackground(const Canvas& c, Color background) {
   return n;
 }
 
-std::string ReadBytes(const std::string& path) {
+std::string ReadPngBytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
@@ -117,7 +117,7 @@ TEST(RasterTest, PngRoundTripKeepsSizeAndPixelsAndBytesAreDeterministic) {
   const std::string b = std::string(GLIO_BINARY_DIR) + "/raster_test_b.png";
   c.WritePng(a);
   c.WritePng(b);
-  EXPECT_EQ(ReadBytes(a), ReadBytes(b));
+  EXPECT_EQ(ReadPngBytes(a), ReadPngBytes(b));
   const Canvas back = ReadPng(a);
   ASSERT_EQ(back.width(), 37);
   ASSERT_EQ(back.height(), 23);

@@ -19,6 +19,7 @@ namespace {
 
 using fusion::GnssStatus;
 using sim_test::AddQuad;
+using sim_test::Ground;
 
 Eigen::Vector3d Los(double azimuth_deg, double elevation_deg) {
   const double az = azimuth_deg * kDegToRad, el = elevation_deg * kDegToRad;
@@ -124,12 +125,6 @@ TEST(GnssErrorsTest, WrongFixIsOneCycleOnTheSatelliteOfHighestLeverage) {
   Rng rng(1);
   EXPECT_EQ(WrongFixOffset({Los(0, 50), Los(90, 50), Los(180, 50)}, 0.19, &rng),
             Eigen::Vector3d::Zero());
-}
-
-worlds::Mesh Ground() {
-  worlds::Mesh m;
-  AddQuad(&m, {-500, -500, 0}, {500, -500, 0}, {500, 500, 0}, {-500, 500, 0});
-  return m;
 }
 
 // An open-sky receiver that loses everything over [5, 6) s and refixes refix_cold_s later.

@@ -15,12 +15,7 @@ namespace {
 using fusion::GnssStatus;
 
 using sim_test::AddQuad;
-
-worlds::Mesh Ground() {
-  worlds::Mesh m;
-  AddQuad(&m, {-500, -500, 0}, {500, -500, 0}, {500, 500, 0}, {-500, 500, 0});
-  return m;
-}
+using sim_test::Ground;
 
 // Horizontal leaf layer at height z covering the whole sky of an antenna near the origin.
 worlds::Mesh Roof(float z) {

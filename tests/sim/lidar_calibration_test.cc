@@ -18,7 +18,7 @@ namespace {
 using sim_test::AddQuad;
 
 // Angle between two directions, accurate also for tiny angles.
-double AngleRad(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+double AngleRad3f(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   const Eigen::Vector3d u = a.cast<double>(), v = b.cast<double>();
   return std::atan2(u.cross(v).norm(), u.dot(v));
 }
@@ -78,7 +78,7 @@ TEST(LidarCalibrationTest, CastDirectionsAreTurnedByTheBeamErrors) {
   for (int b = 0; b < model.num_beams(); ++b) {
     for (int col : {0, 500, 1700}) {
       // An elevation error turns the beam within its vertical plane by exactly that angle.
-      EXPECT_NEAR(AngleRad(model.CastDirectionLidar(col, b), model.DirectionLidar(col, b)),
+      EXPECT_NEAR(AngleRad3f(model.CastDirectionLidar(col, b), model.DirectionLidar(col, b)),
                   std::abs(model.beam_errors().elevation_rad[static_cast<std::size_t>(b)]), 2e-6)
           << "beam " << b << " column " << col;
     }
@@ -92,7 +92,8 @@ TEST(LidarCalibrationTest, CastDirectionsAreTurnedByTheBeamErrors) {
     const double da = az.beam_errors().azimuth_rad[static_cast<std::size_t>(b)];
     // A yaw error of da moves a beam at elevation el by the great-circle angle of da cos(el).
     const double expected = 2.0 * std::asin(std::cos(el) * std::sin(std::abs(da) / 2.0));
-    EXPECT_NEAR(AngleRad(az.CastDirectionLidar(100, b), az.DirectionLidar(100, b)), expected, 2e-6)
+    EXPECT_NEAR(AngleRad3f(az.CastDirectionLidar(100, b), az.DirectionLidar(100, b)), expected,
+                2e-6)
         << "beam " << b;
   }
 }

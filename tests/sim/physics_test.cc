@@ -20,7 +20,7 @@ using glio::units::kPi;
 namespace sim {
 namespace {
 
-worlds::World SmallWorld(double speed_mps) {
+worlds::World SmallWorldAt(double speed_mps) {
   worlds::WorldConfig config;
   config.rows = 3;
   config.row_length_m = 12.0;
@@ -81,7 +81,7 @@ DriveResult Drive(const worlds::World& world, const RobotConfig& robot, double d
 }
 
 TEST(PhysicsTest, ModelLoadsWithSensorsAndRestsOnTerrain) {
-  const worlds::World world = SmallWorld(1.0);
+  const worlds::World world = SmallWorldAt(1.0);
   const RobotConfig robot;
   const fusion::Extrinsics extrinsics;
   std::string error;
@@ -121,7 +121,7 @@ TEST(PhysicsTest, ModelLoadsWithSensorsAndRestsOnTerrain) {
 }
 
 TEST(PhysicsTest, FollowsRowsAndCompletesSerpentineWithoutTipping) {
-  const worlds::World world = SmallWorld(1.5);
+  const worlds::World world = SmallWorldAt(1.5);
   RobotConfig robot;
   robot.standstill_s = 1.0;
   const DriveResult run = Drive(world, robot, 40.0);
@@ -136,7 +136,7 @@ TEST(PhysicsTest, FollowsRowsAndCompletesSerpentineWithoutTipping) {
 }
 
 TEST(PhysicsTest, WrittenMjcfLoadsFromDiskLikeInMemory) {
-  const worlds::World world = SmallWorld(1.0);
+  const worlds::World world = SmallWorldAt(1.0);
   const RobotConfig robot;
   const fusion::Extrinsics extrinsics;
   const std::string xml = std::string(GLIO_BINARY_DIR) + "/physics_test_world.xml";
@@ -157,7 +157,7 @@ TEST(PhysicsTest, WrittenMjcfLoadsFromDiskLikeInMemory) {
 }
 
 TEST(PhysicsTest, StandsStillDuringStandstill) {
-  const worlds::World world = SmallWorld(1.0);
+  const worlds::World world = SmallWorldAt(1.0);
   RobotConfig robot;
   robot.standstill_s = 3.0;
   const fusion::Extrinsics extrinsics;

@@ -17,7 +17,7 @@ using glio::units::kPi;
 namespace sim {
 namespace {
 
-worlds::World SmallWorld() {
+worlds::World ClockWorld() {
   worlds::WorldConfig config;
   config.rows = 3;
   config.row_length_m = 10.0;
@@ -25,7 +25,7 @@ worlds::World SmallWorld() {
   return worlds::GenerateWorld(config, worlds::RouteConfig{}, 3);
 }
 
-SimSetup SmallSetup() {
+SimSetup ClockSetup() {
   SimSetup setup;
   setup.duration_s = 0.8;
   setup.robot.standstill_s = 0.5;
@@ -44,7 +44,7 @@ struct Stream {
 };
 
 Stream RunSim(const SimSetup& setup) {
-  const SimModel model(SmallWorld(), setup);
+  const SimModel model(ClockWorld(), setup);
   SimState state = MakeSimState(model);
   Stream out;
   double last_t = -1.0;
@@ -64,8 +64,8 @@ Stream RunSim(const SimSetup& setup) {
 }
 
 TEST(SimulatorClockTest, OffsetsShiftTheStampsExactlyAndNothingElse) {
-  const Stream base = RunSim(SmallSetup());
-  SimSetup setup = SmallSetup();
+  const Stream base = RunSim(ClockSetup());
+  SimSetup setup = ClockSetup();
   setup.imu.clock_offset_s = 0.0123;
   setup.lidar.clock_offset_s = -0.0456;
   const Stream shifted = RunSim(setup);
@@ -85,11 +85,11 @@ TEST(SimulatorClockTest, OffsetsShiftTheStampsExactlyAndNothingElse) {
 }
 
 TEST(SimulatorClockTest, JitterStaysWithinThreeSigmaAndStampsIncrease) {
-  SimSetup setup = SmallSetup();
+  SimSetup setup = ClockSetup();
   setup.imu.clock_offset_s = 0.002;
   setup.imu.clock_jitter_s = 0.0005;
   setup.lidar.clock_jitter_s = 0.001;
-  const Stream base = RunSim(SmallSetup());
+  const Stream base = RunSim(ClockSetup());
   const Stream jittered = RunSim(setup);
   ASSERT_EQ(base.imu.size(), jittered.imu.size());
   double sum = 0.0, sum2 = 0.0;
@@ -109,14 +109,14 @@ TEST(SimulatorClockTest, JitterStaysWithinThreeSigmaAndStampsIncrease) {
   for (std::size_t i = 0; i < base.clouds.size(); ++i) {
     EXPECT_LE(std::abs(jittered.clouds[i].t_start_s - base.clouds[i].t_start_s), 0.003 + 1e-12);
   }
-  SimSetup bad = SmallSetup();
+  SimSetup bad = ClockSetup();
   bad.imu.clock_jitter_s = 0.001;  // 3 sigma = 3 ms > half of the 5 ms period
   EXPECT_FALSE(Validate(bad.imu).empty());
   EXPECT_TRUE(Validate(setup.imu).empty());
 }
 
 TEST(SimulatorClockTest, GnssFixesArePublishedLatencyLaterWithTheirStampRule) {
-  SimSetup no_lidar = SmallSetup();
+  SimSetup no_lidar = ClockSetup();
   no_lidar.lidar_enabled = false;
   const Stream base = RunSim(no_lidar);
   for (GnssStamp rule : {GnssStamp::kReception, GnssStamp::kMeasurement}) {
@@ -140,7 +140,7 @@ TEST(SimulatorClockTest, GnssFixesArePublishedLatencyLaterWithTheirStampRule) {
 }
 
 TEST(SimulatorClockTest, LidarIsMountedWithTheExtrinsicError) {
-  SimSetup setup = SmallSetup();
+  SimSetup setup = ClockSetup();
   setup.lidar.extrinsic_error.yaw_deg = 1.0;
   setup.lidar.extrinsic_error.pitch_deg = -0.5;
   setup.lidar.extrinsic_error.x_m = 0.03;
@@ -153,7 +153,7 @@ TEST(SimulatorClockTest, LidarIsMountedWithTheExtrinsicError) {
   EXPECT_NEAR(angle_rad * 180.0 / kPi, 1.118, 0.001);
   EXPECT_LT((T_nominal_true.translation() - Eigen::Vector3d(0.03, 0, 0)).norm(), 1e-12);
   // Without an error the mount is the nominal one, exactly.
-  const SimSetup nominal = SmallSetup();
+  const SimSetup nominal = ClockSetup();
   EXPECT_TRUE(TrueBodyLidar(nominal).matrix() == nominal.extrinsics.T_body_lidar.matrix());
   // The simulated sweep sees the world from the true mount: it differs from the nominal one.
   const Stream a = RunSim(nominal);

@@ -19,4 +19,11 @@ inline void AddQuad(worlds::Mesh* m,
   m->triangles.emplace_back(i, i + 2, i + 3);
 }
 
+// Flat ground: a 1 km square at z = 0 around the origin.
+inline worlds::Mesh Ground() {
+  worlds::Mesh m;
+  AddQuad(&m, {-500, -500, 0}, {500, -500, 0}, {500, 500, 0}, {-500, 500, 0});
+  return m;
+}
+
 }  // namespace sim_test
