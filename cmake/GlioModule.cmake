@@ -13,12 +13,15 @@ function(glio_module name)
   endif()
 endfunction()
 
-# glio_module_tests(module LIBS ...): one GTest executable per tests/<module>/*_test.cc.
+# glio_module_tests(module LIBS ...): one GTest executable, <module>_tests, of every
+# tests/<module>/*_test.cc (label unit). The headers are parsed, and the executable linked and
+# listed for gtest_discover_tests, once per module instead of once per file; ctest still runs
+# every TEST as its own process. The files of a module share one program (and, in a unity build,
+# one translation unit of up to 8 files): their file-local names must differ.
 function(glio_module_tests module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-  foreach(src ${tests})
-    get_filename_component(stem ${src} NAME_WE)
-    glio_add_test(${module}_${stem} SOURCES ${src} LIBS ${ARG_LIBS} LABELS unit)
-  endforeach()
+  if(tests)
+    glio_add_test(${module}_tests SOURCES ${tests} LIBS ${ARG_LIBS} LABELS unit)
+  endif()
 endfunction()
