@@ -51,18 +51,18 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
                     const fusion::GnssCounters& gnss,
                     const std::vector<fusion::ScanRecord>& records,
                     reports::ModeReport* report) {
-  report->faults = FaultsJson(faults, records);
+  report->faults.json() = FaultsJson(faults, records);
   report->memory = MemoryFromRecords(records);
   report->gnss.accepted = gnss.accepted;
   report->gnss.rejected = gnss.received - gnss.accepted;
   // The GNSS filter's own rejections (fusion/gnss_filter.h), of fixes that passed the checks
   // above, and its re-alignments.
-  report->faults["gnss_rejected_innovation"] = gnss.rejected_innovation;
-  report->faults["gnss_rejected_displacement"] = gnss.rejected_displacement;
-  report->faults["gnss_realignments"] = gnss.realignments;
-  report->faults["gnss_drift_scale_max"] = gnss.drift_scale_max;
-  report->faults["gnss_latency_s"] = gnss.latency_s;
-  report->faults["gnss_restarts"] = gnss.restarts;
+  report->faults.json()["gnss_rejected_innovation"] = gnss.rejected_innovation;
+  report->faults.json()["gnss_rejected_displacement"] = gnss.rejected_displacement;
+  report->faults.json()["gnss_realignments"] = gnss.realignments;
+  report->faults.json()["gnss_drift_scale_max"] = gnss.drift_scale_max;
+  report->faults.json()["gnss_latency_s"] = gnss.latency_s;
+  report->faults.json()["gnss_restarts"] = gnss.restarts;
 }
 
 }  // namespace feed

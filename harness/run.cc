@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "feed/core_counts.h"
 #include "harness/fault_scores.h"
@@ -54,7 +55,7 @@ metrics::RunMetrics ScoreModeRun(const LoopResult& loop,
   feed::FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
   // Injected faults beside what the core counted, with error and recovery per fault.
   AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, *run.core_mode,
-                     &m.report.faults, failed_checks);
+                     &m.report.faults.json(), failed_checks);
   return m;
 }
 
@@ -178,7 +179,7 @@ std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* ou
   }
 
   // The scenario's own thresholds.
-  report.expect = nlohmann::ordered_json::object();
+  report.expect.json() = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
     auto& [mode, r] = report.runs[i];
     if (!loop.modes[i].core_mode) {  // the user's estimator: no thresholds of ours
@@ -188,7 +189,7 @@ std::vector<reports::ErrorRow> ScoreRun(const Scenario& scenario, RunOutcome* ou
     }
     nlohmann::ordered_json checks =
         CheckExpect(mode, scenario.expect.For(mode), r, &outcome.failed_checks);
-    if (!checks.empty()) report.expect[mode] = checks;
+    if (!checks.empty()) report.expect.json()[mode] = checks;
     r.passed = !ModeFailed(mode, outcome.failed_checks);
   }
   report.passed = outcome.failed_checks.empty();

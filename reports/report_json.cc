@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/input_error.h"
@@ -48,7 +49,7 @@ class JsonWriteVisitor {
     for (const double v : *field) list.push_back(Num(v));
     Top()[name] = std::move(list);
   }
-  void Raw(const char* name, Json* field) { Top()[name] = *field; }
+  void Raw(const char* name, JsonValue* field) { Top()[name] = field->json(); }
 
   template <class F>
   void Section(const char* name, F&& visit) {
@@ -163,7 +164,7 @@ class JsonReadVisitor {
     }
     *field = std::move(values);
   }
-  void Raw(const char* name, Json* field) { *field = At(name); }
+  void Raw(const char* name, JsonValue* field) { field->json() = At(name); }
 
   // A section that is not an object reads as one without keys: its first key is then missing.
   template <class F>

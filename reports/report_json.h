@@ -5,13 +5,14 @@
 #pragma once
 
 #include <cstdint>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "common/input_error.h"
+#include "reports/json_value.h"
 
 namespace reports {
 
@@ -147,7 +148,7 @@ struct ModeReport {
   GnssCounts gnss;
   TimingBlock timing;
   MemoryBlock memory;
-  nlohmann::ordered_json faults = nlohmann::ordered_json::object();
+  JsonValue faults;       // a JSON object (feed/core_counts.h, harness/fault_scores.h)
   int matched_poses = 0;  // associated truth/estimate pairs the metrics used
   bool passed = true;     // this mode met every check of the scenario for it
   std::string failure;    // non-empty: the estimator failed (why); no figures were measured
@@ -162,14 +163,15 @@ struct RunReport {
   std::uint64_t seed = 0;
   std::string git;
   std::vector<std::pair<std::string, ModeReport>> runs;  // in mode order
-  nlohmann::ordered_json expect = nlohmann::ordered_json::object();
+  JsonValue expect;  // a JSON object: the expect: checks of each mode that has them
   bool passed = true;
 
   // The mode's report, or nullptr.
   const ModeReport* Find(const std::string& mode) const;
 };
 
-// JSON conversion of the pieces (also used by `glio eval` for its top-level block).
+// JSON conversion of the pieces (also used by `glio eval` for its top-level block); the callers
+// include nlohmann/json.hpp.
 nlohmann::ordered_json ToJson(const Stats& s);
 nlohmann::ordered_json ToJson(const AteBlock& b);
 nlohmann::ordered_json ToJson(const RpeBlock& b);

@@ -10,7 +10,7 @@
 //   v.Text(name, &std::string)                   string
 //   v.Constant(name, &std::string, "value")      string that must equal "value" (the schema tag)
 //   v.Numbers(name, &std::vector<double>)        list of numbers
-//   v.Raw(name, &nlohmann::ordered_json)         any JSON value, kept as is (faults, expect)
+//   v.Raw(name, &JsonValue)                      any JSON value, kept as is (faults, expect)
 //   v.Section(name, [&] { ... })                 nested object
 //   v.List(name, &std::vector<E>, [&](E& e) { ... })             list of objects
 //   v.ByMode(name, &std::vector<std::pair<std::string, E>>, [&](E& e) { ... })

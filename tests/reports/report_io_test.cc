@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -78,10 +79,10 @@ RunReport Sample() {
   o.duration_s = 60.0;
   m.gnss_outages.push_back(o);  // never recovered: recovery_s null
   m.gnss.float_ = 3;
-  m.faults["lidar_dropouts"] = 2;
+  m.faults.json()["lidar_dropouts"] = 2;
   r.runs.emplace_back("lo", m);
   r.runs.emplace_back("glio", m);
-  r.expect["glio"]["ate_trans_rmse_m_max"] = 0.05;
+  r.expect.json()["glio"]["ate_trans_rmse_m_max"] = 0.05;
   r.passed = false;
   return r;
 }
@@ -183,7 +184,7 @@ TEST(ReportJson, WrittenThenReadBackGivesTheSameStructure) {
   EXPECT_EQ(m.matched_poses, 600);
   EXPECT_EQ(m.failure, "diverged");
   EXPECT_EQ(back.Find("lo")->failure, "");  // an empty failure is not written
-  EXPECT_EQ(back.expect, r.expect);
+  EXPECT_EQ(back.expect.json(), r.expect.json());
 }
 
 TEST(ReportJson, NonFiniteNumbersAreWrittenNullAndReadBackAsNaN) {
