@@ -82,7 +82,7 @@ TEST(SweepManifest, OneLinePerRunWithTheExactRunArguments) {
 }
 
 TEST(SweepManifest, ATabInAnArgumentIsRejected) {
-  const SweepPlan plan = BuildSweepPlan("", {"world.name=a\tb"}, {ParseVary("seed=1")}, 1, 1);
+  const SweepPlan plan = BuildSweepPlan("", {"world.name=a\tb"}, {ParseVary("world.rows=3")}, 1, 1);
   EXPECT_THROW(FormatManifest(plan, "/x", 1), glio::InputError);
 }
 
