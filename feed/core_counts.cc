@@ -51,23 +51,24 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
                     const fusion::GnssCounters& gnss,
                     const std::vector<fusion::ScanRecord>& records,
                     reports::ModeReport* report) {
-  report->faults.json() = FaultsJson(faults, records);
+  nlohmann::ordered_json& faults_json = report->faults.json();
+  faults_json = FaultsJson(faults, records);
   report->memory = MemoryFromRecords(records);
   report->gnss.accepted = gnss.accepted;
   report->gnss.rejected = gnss.received - gnss.accepted;
   // The GNSS filter's own rejections (fusion/gnss_filter.h), of fixes that passed the checks
   // above, and its re-alignments.
-  report->faults.json()["gnss_rejected_innovation"] = gnss.rejected_innovation;
-  report->faults.json()["gnss_rejected_displacement"] = gnss.rejected_displacement;
-  report->faults.json()["gnss_realignments"] = gnss.realignments;
-  report->faults.json()["gnss_drift_scale_max"] = gnss.drift_scale_max;
-  report->faults.json()["gnss_latency_s"] = gnss.latency_s;
-  report->faults.json()["gnss_course_updates"] = gnss.course_updates;
-  report->faults.json()["gnss_course_rejected"] = gnss.course_rejected;
-  report->faults.json()["gnss_track_yaw_deg"] = gnss.track_yaw_deg;
-  report->faults.json()["gnss_track_roll_deg"] = gnss.track_roll_deg;
-  report->faults.json()["gnss_track_pitch_deg"] = gnss.track_pitch_deg;
-  report->faults.json()["gnss_restarts"] = gnss.restarts;
+  faults_json["gnss_rejected_innovation"] = gnss.rejected_innovation;
+  faults_json["gnss_rejected_displacement"] = gnss.rejected_displacement;
+  faults_json["gnss_realignments"] = gnss.realignments;
+  faults_json["gnss_drift_scale_max"] = gnss.drift_scale_max;
+  faults_json["gnss_latency_s"] = gnss.latency_s;
+  faults_json["gnss_course_updates"] = gnss.course_updates;
+  faults_json["gnss_course_rejected"] = gnss.course_rejected;
+  faults_json["gnss_track_yaw_deg"] = gnss.track_yaw_deg;
+  faults_json["gnss_track_roll_deg"] = gnss.track_roll_deg;
+  faults_json["gnss_track_pitch_deg"] = gnss.track_pitch_deg;
+  faults_json["gnss_restarts"] = gnss.restarts;
 }
 
 }  // namespace feed

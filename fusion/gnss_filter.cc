@@ -210,10 +210,7 @@ GnssDecision GnssFilter::Update(double t_s,
   // would read as track yaw at 1/0.15 rad per metre (field, seed 1: 0.111 -> 0.098 m).
   Eigen::Matrix<double, kN, 3> K = P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
   K.middleRows<3>(kPsiE).setZero();
-  x_ += K * y;
-  const Mat I_KH = Mat::Identity() - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * white * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  Correct<3>(K, H, white, y);
 
   have_previous_ = true;
   prev_t_s_ = t_s;
@@ -226,13 +223,20 @@ GnssDecision GnssFilter::Update(double t_s,
 bool GnssFilter::ScalarUpdate(const Vec& h, double y, double r) {
   const double s = h.dot(P_ * h) + r;
   if (!(s > 0.0) || !std::isfinite(y) || y * y / s > config_.course_gate_chi2) return false;
-  // Joseph form with the scalar noise r.
-  const Vec K = P_ * h / s;
-  x_ += K * y;
-  const Mat I_KH = Mat::Identity() - K * h.transpose();
-  P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  Correct<1>(P_ * h / s, h.transpose(), Eigen::Matrix<double, 1, 1>(r),
+             Eigen::Matrix<double, 1, 1>(y));
   return true;
+}
+
+template <int M>
+void GnssFilter::Correct(const Eigen::Matrix<double, kN, M>& K,
+                         const Eigen::Matrix<double, M, kN>& H,
+                         const Eigen::Matrix<double, M, M>& R,
+                         const Eigen::Matrix<double, M, 1>& y) {
+  x_ += K * y;
+  const Mat I_KH = Mat::Identity() - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
 }
 
 bool GnssFilter::UpdateCourse(const CourseSample& c) {

@@ -224,6 +224,12 @@ class GnssFilter {
   void Realign(const Eigen::Vector3d& innovation);
   // A scalar measurement y = h x + n, var r (y: the innovation), chi^2(1)-gated.
   bool ScalarUpdate(const Vec& h, double innovation, double r);
+  // x += K y and the Joseph-form covariance (valid for any gain K) of a measurement with noise R.
+  template <int M>
+  void Correct(const Eigen::Matrix<double, kN, M>& K,
+               const Eigen::Matrix<double, M, kN>& H,
+               const Eigen::Matrix<double, M, M>& R,
+               const Eigen::Matrix<double, M, 1>& y);
   // D: Rx(roll) Ry(pitch) Rz(psi_e) of the track.
   Eigen::Matrix3d TrackRotation() const;
 

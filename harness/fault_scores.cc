@@ -72,13 +72,6 @@ std::vector<Counter> DetectingCounters(const FaultConfig& f) {
   return {};
 }
 
-// The sum of the counters DetectorOf names.
-int Relevant(const FaultConfig& f, const feed::CoreCounters& c) {
-  int sum = 0;
-  for (const Counter& k : DetectingCounters(f)) sum += k.read(c);
-  return sum;
-}
-
 }  // namespace
 
 std::string DetectorOf(const FaultConfig& f) {
@@ -96,7 +89,12 @@ bool ModeReads(const FaultConfig& f, fusion::Mode mode) {
 }
 
 FaultTally::FaultTally(const std::vector<FaultConfig>& faults, fusion::Mode mode)
-    : faults_(faults), mode_(mode), detected_(faults.size(), 0) {}
+    : faults_(faults), mode_(mode), detected_(faults.size(), 0) {
+  for (const FaultConfig& f : faults_) {
+    counters_.emplace_back();
+    for (const Counter& k : DetectingCounters(f)) counters_.back().push_back(k.read);
+  }
+}
 
 void FaultTally::Observe(double t_s,
                          const feed::CoreCounters& before,
@@ -105,7 +103,7 @@ void FaultTally::Observe(double t_s,
     const FaultConfig& f = faults_[i];
     if (t_s < f.start_s || t_s > f.start_s + f.duration_s + kDetectionGrace_s) continue;
     if (!ModeReads(f, mode_)) continue;
-    detected_[i] += Relevant(f, after) - Relevant(f, before);
+    for (const auto read : counters_[i]) detected_[i] += read(after) - read(before);
   }
 }
 

@@ -44,6 +44,8 @@ class FaultTally {
 
  private:
   std::vector<FaultConfig> faults_;
+  // Per fault: the counters DetectorOf names (read twice per message, so listed once).
+  std::vector<std::vector<int (*)(const feed::CoreCounters&)>> counters_;
   fusion::Mode mode_;
   std::vector<int> detected_;
 };
