@@ -245,6 +245,7 @@ struct Odometry::Impl {
     std::vector<Eigen::Matrix<float, 3, 4>> bin_poses;
     VoxelSet voxel_set;
     VoxelSet voxel_set_reg;
+    CorrespondenceCache correspondences;  // ICP's correspondence lists, for its covariance
   };
   ScanScratch scratch_;
   // The last sweep: its trajectory and its map-resolution points, deskewed (then registered) in W.

@@ -161,7 +161,8 @@ Odometry::Impl::SweepRegistration Odometry::Impl::RegisterScan(const Eigen::Isom
   if (reg.empty || !map_has_data_) return reg;
   const IcpResult icp = AlignPointsToMap(
       scratch_.source_world, map_, rec->tau_m, config_.icp, Eigen::Isometry3d::Identity(),
-      config_.icp.ground_plane_residual ? &scratch_.source_normals : nullptr);
+      config_.icp.ground_plane_residual ? &scratch_.source_normals : nullptr,
+      &scratch_.correspondences);
   rec->correspondences = icp.correspondences;
   rec->ground_correspondences = icp.ground_correspondences;
   rec->icp_iterations = icp.iterations;
@@ -179,7 +180,7 @@ Odometry::Impl::SweepRegistration Odometry::Impl::RegisterScan(const Eigen::Isom
     StoreRegistrationCovariance(
         RegistrationCovariance(scratch_.source_world, map_, icp.T_correction, rec->tau_m,
                                (reg.T_world_body * extrinsics_.T_body_lidar).translation(), 1e-4,
-                               config_.icp.parallel),
+                               config_.icp.parallel, &scratch_.correspondences),
         rec);
   }
   // Model deviation between the IMU/GNSS prediction and the registration feeds tau.

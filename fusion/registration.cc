@@ -54,6 +54,12 @@ double GemanMcClureWeight(double residual_sq, double kernel) {
   return kernel * kernel / (denom * denom);
 }
 
+// Gathering radius of the correspondence lists: tau plus how far ICP may still move a point
+// without a new probe of the map. A point moved further is looked up in the map (the result is
+// the same). 1.5 tau was the fastest of 1.25, 1.5, 2 and 3 tau on BM_FusionScan (128 and 16 beams):
+// a smaller radius sends more points back to the map, a larger one makes every list longer.
+constexpr float kGatherRadiusOverTau = 1.5f;
+
 void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      const std::vector<Eigen::Vector3f>* normals,
                      std::size_t begin,
@@ -63,14 +69,18 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      const Eigen::Vector3f& t,
                      float tau,
                      double kernel,
+                     bool gather,
+                     NearbyPoints* near,
                      NormalEquations* out) {
   NormalEquations ne;
+  if (gather) near->Reset(kGatherRadiusOverTau * tau);
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3f p = R * source_world[i] + t;
     Eigen::Vector3f q;
     float d2 = 0.0f;
     // Eq. (9): correspondences by voxel-hash nearest neighbour within tau.
-    if (!map.Nearest(p, tau, &q, &d2)) continue;
+    if (gather) near->Add(map, p);
+    if (!near->Nearest(map, i - begin, p, tau, &q, &d2)) continue;
     ++ne.n;
     const Eigen::Vector3d pd = p.cast<double>();
     if (normals != nullptr && !(*normals)[i].isZero()) {
@@ -114,7 +124,8 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
                            double tau_m,
                            const IcpConfig& config,
                            const Eigen::Isometry3d& initial,
-                           const std::vector<Eigen::Vector3f>* source_normals) {
+                           const std::vector<Eigen::Vector3f>* source_normals,
+                           CorrespondenceCache* cache) {
   IcpResult result;
   result.T_correction = initial;
   const float tau = static_cast<float>(tau_m);
@@ -122,13 +133,16 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
   const double kernel = tau_m / 3.0;
   const std::size_t num_blocks = (source_world.size() + kBlockPoints - 1) / kBlockPoints;
   std::vector<NormalEquations> blocks(num_blocks);
+  CorrespondenceCache local;
+  if (cache == nullptr) cache = &local;
+  cache->blocks.resize(num_blocks);
   for (int it = 0; it < config.max_iterations; ++it) {
     const Eigen::Matrix3f R = result.T_correction.linear().cast<float>();
     const Eigen::Vector3f t = result.T_correction.translation().cast<float>();
     ForEachBlock(source_world.size(), config.parallel,
                  [&](std::size_t b, std::size_t begin, std::size_t end) {
                    AccumulateBlock(source_world, source_normals, begin, end, map, R, t, tau, kernel,
-                                   &blocks[b]);
+                                   it == 0, &cache->blocks[b], &blocks[b]);
                  });
     NormalEquations total;
     for (const NormalEquations& ne : blocks) {
@@ -208,13 +222,16 @@ void AccumulateInformation(const std::vector<Eigen::Vector3f>& source_world,
                            double kernel,
                            const Eigen::Vector3d& center,
                            double eps_m2,
+                           const NearbyPoints* near,
                            Information* out) {
   Information info;
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3f p = R * source_world[i] + t;
     Eigen::Vector3f q;
     float d2 = 0.0f;
-    if (!map.Nearest(p, tau, &q, &d2)) continue;
+    const bool found = near != nullptr ? near->Nearest(map, i - begin, p, tau, &q, &d2)
+                                       : map.Nearest(p, tau, &q, &d2);
+    if (!found) continue;
     Eigen::Vector3d mean;
     Eigen::Matrix3d cov;
     if (!map.VoxelStatistics(q, 3, &mean, &cov)) {
@@ -246,15 +263,21 @@ Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vect
                                                    double tau_m,
                                                    const Eigen::Vector3d& center,
                                                    double eps_m2,
-                                                   bool parallel) {
+                                                   bool parallel,
+                                                   const CorrespondenceCache* cache) {
   const Eigen::Matrix3f R = T_correction.linear().cast<float>();
   const Eigen::Vector3f t = T_correction.translation().cast<float>();
   const std::size_t num_blocks = (source_world.size() + kBlockPoints - 1) / kBlockPoints;
   std::vector<Information> blocks(num_blocks);
+  // The ICP's lists, if they were gathered for these source points (else the map's search).
+  const bool cached = cache != nullptr && cache->blocks.size() == num_blocks;
   ForEachBlock(
       source_world.size(), parallel, [&](std::size_t b, std::size_t begin, std::size_t end) {
+        const NearbyPoints* near = cached && cache->blocks[b].size() == end - begin
+                                       ? &cache->blocks[b]
+                                       : nullptr;
         AccumulateInformation(source_world, begin, end, map, R, t, static_cast<float>(tau_m),
-                              tau_m / 3.0, center, eps_m2, &blocks[b]);
+                              tau_m / 3.0, center, eps_m2, near, &blocks[b]);
       });
   Information total;
   for (const Information& b : blocks) {

@@ -46,6 +46,14 @@ struct IcpResult {
   bool ok = false;  // enough correspondences
 };
 
+// The map points near each source point, gathered in ICP's first iteration, one NearbyPoints per
+// block of source points (fusion/voxel_map.h): the later iterations and RegistrationCovariance
+// find the same correspondences as VoxelMap::Nearest, without its hash probes. Reused across
+// scans, it allocates nothing in steady state.
+struct CorrespondenceCache {
+  std::vector<NearbyPoints> blocks;
+};
+
 // Covariance of a registration (beyond the paper), for the GNSS fusion (fusion/gnss_filter.h).
 // The normal matrix of point-to-point ICP cannot give it: its translation block is sum w I, the
 // same in every direction whatever the scene, because a point-to-point residual ignores that a
@@ -58,26 +66,29 @@ struct IcpResult {
 //   Cov = s^2 (sum w J^T Omega J)^-1,  J = [I, -[p]x],  order (t, theta), rotation about `center`.
 // A corridor of smooth walls gives a large variance along it and a small one across it.
 // `eps_m2` regularises perfectly flat voxels; `T_correction` is the ICP result (applied to
-// `source_world`), the kernel and tau are the ICP's.
+// `source_world`), the kernel and tau are the ICP's. `cache`: that ICP's, or null.
 Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vector3f>& source_world,
                                                    const VoxelMap& map,
                                                    const Eigen::Isometry3d& T_correction,
                                                    double tau_m,
                                                    const Eigen::Vector3d& center,
                                                    double eps_m2,
-                                                   bool parallel);
+                                                   bool parallel,
+                                                   const CorrespondenceCache* cache = nullptr);
 
 // Eq. (9)-(10): Delta T = argmin sum rho(||Delta T p_i - s_j||) over C = {||p_i - s_j|| < tau},
 // Gauss-Newton with a Geman-McClure kernel of scale tau / 3 (KISS-ICP) on the left-perturbed
 // SE(3) increment. `source_world` is the deskewed scan already in W (the prior); the result
 // starts from `initial` (identity: trust the prior).
 // `source_normals` (optional, one per source point, zero for none): the ground residuals above.
+// `cache` (optional): filled with the correspondence lists, for RegistrationCovariance.
 IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
                            const VoxelMap& map,
                            double tau_m,
                            const IcpConfig& config,
                            const Eigen::Isometry3d& initial = Eigen::Isometry3d::Identity(),
-                           const std::vector<Eigen::Vector3f>* source_normals = nullptr);
+                           const std::vector<Eigen::Vector3f>* source_normals = nullptr,
+                           CorrespondenceCache* cache = nullptr);
 
 // Eq. (11): delta_p = 2 r_max sin(Theta(R) / 2) + ||t||, the largest point displacement within
 // r_max that a rigid motion (R, t) causes.

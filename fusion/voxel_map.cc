@@ -172,41 +172,82 @@ bool VoxelMap::VoxelStatistics(const Eigen::Vector3f& p,
   return true;
 }
 
+namespace {
+
+// The nearest of the points offered to it within a distance (the first of equally near ones).
+class NearestOf {
+ public:
+  NearestOf(const Eigen::Vector3f& q, float max_distance_m)
+      : q_(q), best_(max_distance_m * max_distance_m) {}
+  void Offer(const float* p) {
+    const float dx = p[0] - q_.x();
+    const float dy = p[1] - q_.y();
+    const float dz = p[2] - q_.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 < best_) {
+      best_ = d2;
+      best_p_ = p;
+    }
+  }
+  bool Result(Eigen::Vector3f* nearest, float* distance_sq_m2) const {
+    if (best_p_ == nullptr) return false;
+    *nearest = Eigen::Vector3f(best_p_[0], best_p_[1], best_p_[2]);
+    *distance_sq_m2 = best_;
+    return true;
+  }
+
+ private:
+  Eigen::Vector3f q_;
+  float best_;
+  const float* best_p_ = nullptr;
+};
+
+}  // namespace
+
 bool VoxelMap::Nearest(const Eigen::Vector3f& q,
                        float max_distance_m,
                        Eigen::Vector3f* nearest,
                        float* distance_sq_m2) const {
-  const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
-  const int x0 = ToCell(q.x() - max_distance_m), x1 = ToCell(q.x() + max_distance_m);
-  const int y0 = ToCell(q.y() - max_distance_m), y1 = ToCell(q.y() + max_distance_m);
-  const int z0 = ToCell(q.z() - max_distance_m), z1 = ToCell(q.z() + max_distance_m);
-  float best = max_distance_m * max_distance_m;
-  const float* best_p = nullptr;
-  for (int x = x0; x <= x1; ++x) {
-    for (int y = y0; y <= y1; ++y) {
-      for (int z = z0; z <= z1; ++z) {
-        const int idx = FindVoxel(PackVoxel(x, y, z));
-        if (idx < 0) continue;
-        const std::size_t v = static_cast<std::size_t>(idx);
-        const float* block = &points_[v * stride];
-        const int n = counts_[v];
-        for (int k = 0; k < n; ++k) {
-          const float dx = block[3 * k] - q.x();
-          const float dy = block[3 * k + 1] - q.y();
-          const float dz = block[3 * k + 2] - q.z();
-          const float d2 = dx * dx + dy * dy + dz * dz;
-          if (d2 < best) {
-            best = d2;
-            best_p = block + 3 * k;
-          }
-        }
-      }
-    }
+  NearestOf best(q, max_distance_m);
+  ForEachPointInBox(q, max_distance_m, [&](const float* p) { best.Offer(p); });
+  return best.Result(nearest, distance_sq_m2);
+}
+
+void NearbyPoints::Reset(float radius_m) {
+  radius_ = radius_m;
+  anchors_.clear();
+  xyz_.clear();
+  begin_.assign(1, 0);
+}
+
+void NearbyPoints::Add(const VoxelMap& map, const Eigen::Vector3f& anchor) {
+  // A relative slack of 1e-5 (over 1000 float roundings) keeps a point whose distance rounds
+  // just above the radius: the exactness argument of the header needs every point within it.
+  const float keep = radius_ * (1.0f + 1e-5f);
+  const float keep_sq = keep * keep;
+  map.ForEachPointInBox(anchor, keep, [&](const float* p) {
+    const float dx = p[0] - anchor.x();
+    const float dy = p[1] - anchor.y();
+    const float dz = p[2] - anchor.z();
+    if (dx * dx + dy * dy + dz * dz <= keep_sq) xyz_.insert(xyz_.end(), p, p + 3);
+  });
+  anchors_.push_back(anchor);
+  begin_.push_back(static_cast<std::uint32_t>(xyz_.size() / 3));
+}
+
+bool NearbyPoints::Nearest(const VoxelMap& map,
+                           std::size_t i,
+                           const Eigen::Vector3f& q,
+                           float max_distance_m,
+                           Eigen::Vector3f* nearest,
+                           float* distance_sq_m2) const {
+  const float reach = radius_ - max_distance_m;
+  if (i >= anchors_.size() || reach < 0.0f || (q - anchors_[i]).squaredNorm() > reach * reach) {
+    return map.Nearest(q, max_distance_m, nearest, distance_sq_m2);
   }
-  if (best_p == nullptr) return false;
-  *nearest = Eigen::Vector3f(best_p[0], best_p[1], best_p[2]);
-  *distance_sq_m2 = best;
-  return true;
+  NearestOf best(q, max_distance_m);
+  for (std::uint32_t k = begin_[i]; k < begin_[i + 1]; ++k) best.Offer(&xyz_[3 * k]);
+  return best.Result(nearest, distance_sq_m2);
 }
 
 std::size_t VoxelMap::NumPoints() const {

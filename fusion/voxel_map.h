@@ -117,11 +117,34 @@ class VoxelMap {
   void Clear();
 
   // Nearest map point within `max_distance_m` of q: only the voxels overlapping the box
-  // q +- max_distance are probed, squared distances throughout. False if none.
+  // q +- max_distance are probed, squared distances throughout. False if none. Of equally near
+  // points, the first in ForEachPointInBox's order.
   bool Nearest(const Eigen::Vector3f& q,
                float max_distance_m,
                Eigen::Vector3f* nearest,
                float* distance_sq_m2) const;
+
+  // Calls f(xyz) (a const float[3]) for every point of the voxels overlapping the box q +- r:
+  // voxels in increasing x, then y, then z cell, points in the order they joined their voxel.
+  template <class F>
+  void ForEachPointInBox(const Eigen::Vector3f& q, float r, F&& f) const {
+    const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
+    const int x0 = ToCell(q.x() - r), x1 = ToCell(q.x() + r);
+    const int y0 = ToCell(q.y() - r), y1 = ToCell(q.y() + r);
+    const int z0 = ToCell(q.z() - r), z1 = ToCell(q.z() + r);
+    for (int x = x0; x <= x1; ++x) {
+      for (int y = y0; y <= y1; ++y) {
+        for (int z = z0; z <= z1; ++z) {
+          const int idx = FindVoxel(PackVoxel(x, y, z));
+          if (idx < 0) continue;
+          const std::size_t v = static_cast<std::size_t>(idx);
+          const float* block = &points_[v * stride];
+          const int n = counts_[v];
+          for (int k = 0; k < n; ++k) f(block + 3 * k);
+        }
+      }
+    }
+  }
 
   // Mean and covariance of the points of the voxel holding `p` (a map point, e.g. a Nearest
   // result); false if that voxel has fewer than `min_points`.
@@ -152,6 +175,38 @@ class VoxelMap {
   std::vector<float> points_;          // per voxel: max_points_ x (x, y, z)
   std::vector<std::int32_t> table_;    // open addressing: voxel index or -1
   std::uint64_t mask_ = 0;
+};
+
+// The map points near each of a list of anchor points, gathered once, so that repeated
+// nearest-neighbour queries of points that stay near their anchors (a scan's points over ICP's
+// iterations, which move them by the small correction to the prior) scan a short contiguous list
+// instead of probing the voxel hash map each time. Nearest() gives exactly VoxelMap::Nearest's
+// answer: a map point within d of q lies within d + |q - a| of the anchor a, so while
+// |q - a| <= radius - d every candidate is in a's list, and the list keeps ForEachPointInBox's
+// order, which decides between equally near points. A query that has moved further goes to the
+// map.
+class NearbyPoints {
+ public:
+  // Empties the lists (keeping their memory); anchors added next gather the map points within
+  // `radius_m` of them.
+  void Reset(float radius_m);
+  // Appends an anchor and the map points within the radius of it (index: the anchors so far).
+  void Add(const VoxelMap& map, const Eigen::Vector3f& anchor);
+  std::size_t size() const { return anchors_.size(); }
+
+  // VoxelMap::Nearest of q, where q is anchor i moved.
+  bool Nearest(const VoxelMap& map,
+               std::size_t i,
+               const Eigen::Vector3f& q,
+               float max_distance_m,
+               Eigen::Vector3f* nearest,
+               float* distance_sq_m2) const;
+
+ private:
+  float radius_ = 0.0f;
+  std::vector<Eigen::Vector3f> anchors_;
+  std::vector<std::uint32_t> begin_;  // list of anchor i: xyz_[3 begin_[i], 3 begin_[i + 1])
+  std::vector<float> xyz_;
 };
 
 }  // namespace fusion

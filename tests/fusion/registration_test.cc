@@ -41,6 +41,61 @@ TEST(VoxelMap, NearestEqualsBruteForce) {
   }
 }
 
+// The correspondence lists of ICP's later iterations: for queries moved from their anchors by
+// less and by more than the lists cover, the same point and squared distance as the map's own
+// search, bit for bit, also between two equally near points of different voxels.
+TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
+  worlds::Rng rng(11);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 3000; ++i) {
+    pts.emplace_back(rng.Uniform(-4, 4), rng.Uniform(-4, 4), rng.Uniform(-1, 1));
+  }
+  // A tie across a voxel face (voxel 0.5 m): both points 0.125 m from the query below, exactly.
+  pts.emplace_back(8.375f, 0.25f, 0.25f);
+  pts.emplace_back(8.625f, 0.25f, 0.25f);
+  VoxelMap map(0.5, 20);
+  map.AddPoints(pts);
+  const float tau = 0.2f;
+  NearbyPoints near;
+  near.Reset(1.5f * tau);
+  std::vector<Eigen::Vector3f> anchors;
+  for (int i = 0; i < 400; ++i) {
+    anchors.emplace_back(static_cast<float>(rng.Uniform(-4, 4)),
+                         static_cast<float>(rng.Uniform(-4, 4)),
+                         static_cast<float>(rng.Uniform(-1, 1)));
+  }
+  anchors.emplace_back(8.5f, 0.25f, 0.25f);
+  for (const Eigen::Vector3f& a : anchors) near.Add(map, a);
+  ASSERT_EQ(near.size(), anchors.size());
+  int from_lists = 0;
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    // Moves of up to 0.2 m: those under 0.1 m (the lists' reach) use the lists, others the map.
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3f move =
+          i + 1 == anchors.size() && k == 0
+              ? Eigen::Vector3f::Zero()
+              : Eigen::Vector3f(static_cast<float>(rng.Uniform(-0.115, 0.115)),
+                                static_cast<float>(rng.Uniform(-0.115, 0.115)),
+                                static_cast<float>(rng.Uniform(-0.115, 0.115)));
+      const Eigen::Vector3f q = anchors[i] + move;
+      if (move.norm() <= 0.5f * tau) ++from_lists;
+      Eigen::Vector3f expected, got;
+      float expected_d2 = -1.0f, got_d2 = -1.0f;
+      const bool found = map.Nearest(q, tau, &expected, &expected_d2);
+      ASSERT_EQ(near.Nearest(map, i, q, tau, &got, &got_d2), found) << "anchor " << i;
+      if (!found) continue;
+      ASSERT_EQ(got, expected) << "anchor " << i << " move " << move.transpose();
+      ASSERT_EQ(got_d2, expected_d2) << "anchor " << i;
+    }
+  }
+  EXPECT_GT(from_lists, 400);
+  Eigen::Vector3f tie;
+  float tie_d2 = 0.0f;
+  ASSERT_TRUE(near.Nearest(map, anchors.size() - 1, anchors.back(), tau, &tie, &tie_d2));
+  EXPECT_EQ(tie, Eigen::Vector3f(8.375f, 0.25f, 0.25f));
+  EXPECT_EQ(tie_d2, 0.125f * 0.125f);
+}
+
 TEST(VoxelMap, CapsPointsPerVoxelAndRemovesFarVoxels) {
   VoxelMap map(1.0, 5);
   std::vector<Eigen::Vector3f> pts;
