@@ -273,9 +273,8 @@ Eigen::Matrix<double, 6, 6> RegistrationCovariance(const std::vector<Eigen::Vect
   const bool cached = cache != nullptr && cache->blocks.size() == num_blocks;
   ForEachBlock(
       source_world.size(), parallel, [&](std::size_t b, std::size_t begin, std::size_t end) {
-        const NearbyPoints* near = cached && cache->blocks[b].size() == end - begin
-                                       ? &cache->blocks[b]
-                                       : nullptr;
+        const NearbyPoints* near =
+            cached && cache->blocks[b].size() == end - begin ? &cache->blocks[b] : nullptr;
         AccumulateInformation(source_world, begin, end, map, R, t, static_cast<float>(tau_m),
                               tau_m / 3.0, center, eps_m2, near, &blocks[b]);
       });
