@@ -60,6 +60,54 @@ double GemanMcClureWeight(double residual_sq, double kernel) {
 // a smaller radius sends more points back to the map, a larger one makes every list longer.
 constexpr float kGatherRadiusOverTau = 1.5f;
 
+// The normal equations are summed in their lower triangle (the one LDLT reads; the solve fills
+// the upper one), term by term as the dense products w J^T J and w J^T r would sum them, with
+// the terms that are zero by the Jacobian's structure left out (adding an exact zero changes no
+// bit), so the sums are the dense products' to the last bit at a third of the multiplications.
+
+// Ground rows: lower triangle of w J J^T for one 6-vector J.
+void AddLowerOuter(double w,
+                   const Eigen::Matrix<double, 6, 1>& J,
+                   Eigen::Matrix<double, 6, 6>* JtJ) {
+  for (int j = 0; j < 6; ++j) {
+    for (int i = j; i < 6; ++i) (*JtJ)(i, j) += (w * J(i)) * J(j);
+  }
+}
+
+// Point-to-point rows (Eq. 9): J = [I, A] with the left-perturbation A = -[p]x, whose rows are
+// (0, pz, -py), (-pz, 0, px), (py, -px, 0).
+void AddPointToPoint(double w,
+                     const Eigen::Vector3d& p,
+                     const Eigen::Vector3d& r,
+                     NormalEquations* ne) {
+  const double wx = w * p.x(), wy = w * p.y(), wz = w * p.z();
+  Eigen::Matrix<double, 6, 6>& H = ne->JtJ;
+  H(0, 0) += w;
+  H(1, 1) += w;
+  H(2, 2) += w;
+  // Rows 3-5, columns 0-2: w A^T.
+  H(3, 1) += -wz;
+  H(3, 2) += wy;
+  H(4, 0) += wz;
+  H(4, 2) += -wx;
+  H(5, 0) += -wy;
+  H(5, 1) += wx;
+  // Rows and columns 3-5: w A^T A, summed over A's rows in order.
+  H(3, 3) += wz * p.z() + wy * p.y();
+  H(4, 3) += -(wx * p.y());
+  H(4, 4) += wz * p.z() + wx * p.x();
+  H(5, 3) += -(wx * p.z());
+  H(5, 4) += -(wy * p.z());
+  H(5, 5) += wy * p.y() + wx * p.x();
+  Eigen::Matrix<double, 6, 1>& g = ne->Jtr;
+  g(0) += w * r.x();
+  g(1) += w * r.y();
+  g(2) += w * r.z();
+  g(3) += -wz * r.y() + wy * r.z();
+  g(4) += wz * r.x() + -wx * r.z();
+  g(5) += -wy * r.x() + wx * r.y();
+}
+
 void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      const std::vector<Eigen::Vector3f>* normals,
                      std::size_t begin,
@@ -92,27 +140,14 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
       Eigen::Matrix<double, 6, 1> J;
       J.head<3>() = nrm;
       J.tail<3>() = pd.cross(nrm);
-      ne.JtJ.noalias() += w * J * J.transpose();
+      AddLowerOuter(w, J, &ne.JtJ);
       ne.Jtr.noalias() += (w * r) * J;
       ++ne.ground;
       continue;
     }
     const Eigen::Vector3d r = (p - q).cast<double>();
     const double w = GemanMcClureWeight(r.squaredNorm(), kernel);
-    // Left perturbation: d(Exp(xi) p)/d xi = [I, -[p]x] with xi = (dt, dtheta).
-    Eigen::Matrix<double, 3, 6> J;
-    J.leftCols<3>().setIdentity();
-    J(0, 3) = 0.0;
-    J(0, 4) = pd.z();
-    J(0, 5) = -pd.y();
-    J(1, 3) = -pd.z();
-    J(1, 4) = 0.0;
-    J(1, 5) = pd.x();
-    J(2, 3) = pd.y();
-    J(2, 4) = -pd.x();
-    J(2, 5) = 0.0;
-    ne.JtJ.noalias() += w * J.transpose() * J;
-    ne.Jtr.noalias() += w * J.transpose() * r;
+    AddPointToPoint(w, pd, r, &ne);
   }
   *out = ne;
 }
@@ -159,6 +194,7 @@ IcpResult AlignPointsToMap(const std::vector<Eigen::Vector3f>& source_world,
       result.ok = false;
       return result;
     }
+    total.JtJ.triangularView<Eigen::StrictlyUpper>() = total.JtJ.transpose();
     // Eq. (10): Gauss-Newton step. A relative damping keeps directions the scene does not
     // constrain (e.g. along a bare field where only ground planes match) at the prior.
     const double damping = 1e-6 * total.JtJ.trace() / 6.0 + 1e-12;
