@@ -76,8 +76,12 @@ void CheckOptionCombination(const SweepArgs& args) {
   }
   if (args.scenario.path.empty())
     throw glio::InputError("glio sweep: SCENARIO is required (or --collect DIR)", 2);
-  if (args.vary.empty())
-    throw glio::InputError("glio sweep: --vary is required (or --collect DIR)", 2);
+  // Without --vary the sweep is over seeds alone (one grid point), which needs two seeds or more.
+  if (args.vary.empty() && args.seeds < 2)
+    throw glio::InputError(
+        "glio sweep: nothing to sweep: give --vary KEY=V1,V2,... and/or --seeds K (K >= 2), "
+        "or --collect DIR",
+        2);
 }
 
 harness::SweepOutcome RunOnBackend(const SweepArgs& args,
@@ -221,7 +225,7 @@ void RegisterSweep(CLI::App& app) {
   args->grid.push_back(cmd->add_option("--vary", args->vary,
                                        "A key and its values, e.g. --vary "
                                        "gnss.outages.0.duration_s=10,30,60 (repeatable: the grid "
-                                       "is the product)")
+                                       "is the product; none: the scenario itself, over --seeds)")
                            ->type_name("KEY=V1,V2,...")
                            ->expected(1)
                            ->take_all());

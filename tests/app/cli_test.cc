@@ -77,6 +77,9 @@ struct BadInput {
   const char* expected;  // substring of the one error line
 };
 
+// The parameter as gtest prints it in the test's name (else the struct's bytes: pointers).
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.label; }
+
 class GlioCliBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(GlioCliBadInput, ExitsTwoWithOneClearLine) {

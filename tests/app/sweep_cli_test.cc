@@ -47,4 +47,27 @@ TEST(GlioSweep, RunsTheGridOnceAndResumes) {
       << third.output;
 }
 
+// Without --vary a sweep runs the scenario itself over the seeds: one run folder per seed, and
+// sweep.csv and index.html summarise them; with one seed there is nothing to sweep (exit 2).
+TEST(GlioSweep, SeedsAloneAreASweep) {
+  const std::filesystem::path out = app_test::ScratchDir("sweep_seeds");
+  const app_test::ProcessResult result = app_test::RunGlio(
+      "sweep scenarios/quick.yaml --set duration_s=5 --set lidar.max_range_m=30 --seed 3 "
+      "--seeds 2 -j 2 --out '" +
+      out.string() + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("2 runs done (0 already complete), 0 failed"), std::string::npos)
+      << result.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "runs" / "seed-3" / "report.json"));
+  EXPECT_TRUE(std::filesystem::exists(out / "runs" / "seed-4" / "report.json"));
+  EXPECT_EQ(CountFileLines(out / "sweep.csv"), 3);
+  EXPECT_TRUE(std::filesystem::exists(out / "index.html"));
+
+  const app_test::ProcessResult one =
+      app_test::RunGlio("sweep scenarios/quick.yaml --out '" + out.string() + "_one'");
+  EXPECT_EQ(one.exit_code, 2) << one.output;
+  EXPECT_NE(one.output.find("--seeds K (K >= 2)"), std::string::npos) << one.output;
+  EXPECT_FALSE(std::filesystem::exists(out.string() + "_one"));
+}
+
 }  // namespace

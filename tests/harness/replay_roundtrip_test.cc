@@ -41,6 +41,10 @@ struct Format {
   const char* name;
 };
 
+// gtest prints a parameter into the test's name for ctest; without this it would print the
+// struct's bytes, padding and pointer included, so the name would change from build to build.
+void PrintTo(const Format& f, std::ostream* os) { *os << f.name; }
+
 class ReplayRoundTrip : public ::testing::TestWithParam<Format> {};
 
 TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {

@@ -50,6 +50,16 @@ TEST(SweepPlan, AVariedSeedIsRejected) {
   EXPECT_EQ(plan.runs[1].seed, 2u);
 }
 
+TEST(SweepPlan, WithoutAxesItRunsTheScenarioOverItsSeeds) {
+  const SweepPlan plan = BuildSweepPlan("", {}, {}, 3, 6);
+  ASSERT_EQ(plan.runs.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(plan.runs[k].seed, 6u + k);
+    EXPECT_EQ(plan.runs[k].name, "seed-" + std::to_string(6 + k));
+    EXPECT_TRUE(plan.runs[k].sets.empty());
+  }
+}
+
 TEST(SweepPlan, OverlongFolderNameIsRejected) {
   EXPECT_THROW(Plan("world.rows=" + std::string(300, '1')), glio::InputError);
 }

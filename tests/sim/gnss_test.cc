@@ -194,6 +194,12 @@ struct StateCase {
   int float_min_clear_sats;
 };
 
+// The parameter as gtest prints it in the test's name (else the struct's bytes, padding included).
+void PrintTo(const StateCase& c, std::ostream* os) {
+  *os << static_cast<int>(c.state) << "/" << c.fixed_min_clear_sats << "/"
+      << c.float_min_clear_sats;
+}
+
 class GnssErrorStatisticsTest : public ::testing::TestWithParam<StateCase> {};
 
 TEST_P(GnssErrorStatisticsTest, ErrorsMatchTheConfiguredSigmaOfTheState) {
