@@ -216,6 +216,7 @@ bool VoxelMap::Nearest(const Eigen::Vector3f& q,
 void NearbyPoints::Reset(float radius_m) {
   radius_ = radius_m;
   anchors_.clear();
+  listed_.clear();
   xyz_.clear();
   begin_.assign(1, 0);
 }
@@ -225,13 +226,23 @@ void NearbyPoints::Add(const VoxelMap& map, const Eigen::Vector3f& anchor) {
   // just above the radius: the exactness argument of the header needs every point within it.
   const float keep = radius_ * (1.0f + 1e-5f);
   const float keep_sq = keep * keep;
+  const std::size_t start = xyz_.size();
+  const std::size_t max_floats = start + 3 * kMaxListPoints;
+  bool listed = true;
   map.ForEachPointInBox(anchor, keep, [&](const float* p) {
     const float dx = p[0] - anchor.x();
     const float dy = p[1] - anchor.y();
     const float dz = p[2] - anchor.z();
-    if (dx * dx + dy * dy + dz * dz <= keep_sq) xyz_.insert(xyz_.end(), p, p + 3);
+    if (!listed || dx * dx + dy * dy + dz * dz > keep_sq) return;
+    if (xyz_.size() == max_floats) {
+      listed = false;
+      return;
+    }
+    xyz_.insert(xyz_.end(), p, p + 3);
   });
+  if (!listed) xyz_.resize(start);
   anchors_.push_back(anchor);
+  listed_.push_back(listed ? 1 : 0);
   begin_.push_back(static_cast<std::uint32_t>(xyz_.size() / 3));
 }
 
@@ -242,7 +253,8 @@ bool NearbyPoints::Nearest(const VoxelMap& map,
                            Eigen::Vector3f* nearest,
                            float* distance_sq_m2) const {
   const float reach = radius_ - max_distance_m;
-  if (i >= anchors_.size() || reach < 0.0f || (q - anchors_[i]).squaredNorm() > reach * reach) {
+  if (i >= anchors_.size() || listed_[i] == 0 || reach < 0.0f ||
+      (q - anchors_[i]).squaredNorm() > reach * reach) {
     return map.Nearest(q, max_distance_m, nearest, distance_sq_m2);
   }
   NearestOf best(q, max_distance_m);

@@ -184,15 +184,20 @@ class VoxelMap {
 // answer: a map point within d of q lies within d + |q - a| of the anchor a, so while
 // |q - a| <= radius - d every candidate is in a's list, and the list keeps ForEachPointInBox's
 // order, which decides between equally near points. A query that has moved further goes to the
-// map.
+// map, and so does every query of an anchor with more than kMaxListPoints map points near it (a
+// wide radius in a dense map), which bounds the lists' memory at 12 bytes x kMaxListPoints per
+// anchor.
 class NearbyPoints {
  public:
+  static constexpr std::size_t kMaxListPoints = 256;
+
   // Empties the lists (keeping their memory); anchors added next gather the map points within
   // `radius_m` of them.
   void Reset(float radius_m);
   // Appends an anchor and the map points within the radius of it (index: the anchors so far).
   void Add(const VoxelMap& map, const Eigen::Vector3f& anchor);
   std::size_t size() const { return anchors_.size(); }
+  std::size_t listed_points() const { return xyz_.size() / 3; }
 
   // VoxelMap::Nearest of q, where q is anchor i moved.
   bool Nearest(const VoxelMap& map,
@@ -206,6 +211,7 @@ class NearbyPoints {
   float radius_ = 0.0f;
   std::vector<Eigen::Vector3f> anchors_;
   std::vector<std::uint32_t> begin_;  // list of anchor i: xyz_[3 begin_[i], 3 begin_[i + 1])
+  std::vector<std::uint8_t> listed_;  // 0: the anchor had too many points near it, no list
   std::vector<float> xyz_;
 };
 

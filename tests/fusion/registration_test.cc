@@ -96,6 +96,34 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   EXPECT_EQ(tie_d2, 0.125f * 0.125f);
 }
 
+// A wide radius in a dense map would list thousands of points per anchor: such an anchor keeps
+// no list (memory stays bounded) and its queries still get the map's answer.
+TEST(NearbyPoints, AnAnchorWithTooManyPointsNearItKeepsNoList) {
+  worlds::Rng rng(12);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 3000; ++i) {
+    pts.emplace_back(rng.Uniform(0, 1), rng.Uniform(0, 1), rng.Uniform(0, 1));
+  }
+  pts.emplace_back(5.2f, 0.2f, 0.2f);  // a lone point: its anchor keeps a list of one
+  VoxelMap map(0.5, 400);
+  map.AddPoints(pts);
+  NearbyPoints near;
+  near.Reset(1.5f);
+  near.Add(map, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  EXPECT_EQ(near.listed_points(), 0u);
+  near.Add(map, Eigen::Vector3f(5.3f, 0.3f, 0.3f));
+  EXPECT_EQ(near.listed_points(), 1u);
+  const Eigen::Vector3f q(0.55f, 0.5f, 0.45f);
+  Eigen::Vector3f expected, got;
+  float expected_d2 = 0.0f, got_d2 = 0.0f;
+  ASSERT_TRUE(map.Nearest(q, 1.0f, &expected, &expected_d2));
+  ASSERT_TRUE(near.Nearest(map, 0, q, 1.0f, &got, &got_d2));
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(got_d2, expected_d2);
+  ASSERT_TRUE(near.Nearest(map, 1, Eigen::Vector3f(5.3f, 0.3f, 0.3f), 1.0f, &got, &got_d2));
+  EXPECT_EQ(got, Eigen::Vector3f(5.2f, 0.2f, 0.2f));
+}
+
 TEST(VoxelMap, CapsPointsPerVoxelAndRemovesFarVoxels) {
   VoxelMap map(1.0, 5);
   std::vector<Eigen::Vector3f> pts;
