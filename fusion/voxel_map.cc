@@ -62,6 +62,7 @@ VoxelMap::VoxelMap(double voxel_size_m, int max_points_per_voxel)
 }
 
 void VoxelMap::Clear() {
+  ++generation_;
   keys_.clear();
   counts_.clear();
   points_.clear();
@@ -91,6 +92,7 @@ void VoxelMap::Rehash(std::size_t capacity) {
 }
 
 void VoxelMap::AddPoints(const std::vector<Eigen::Vector3f>& points_world) {
+  ++generation_;
   const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
   for (const Eigen::Vector3f& p : points_world) {
     const std::uint64_t key = PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z()));
@@ -142,6 +144,7 @@ void VoxelMap::RemoveFar(const Eigen::Vector3f& origin, float max_distance_m) {
     ++out;
   }
   if (out == keys_.size()) return;
+  ++generation_;
   keys_.resize(out);
   counts_.resize(out);
   points_.resize(out * stride);
@@ -213,7 +216,9 @@ bool VoxelMap::Nearest(const Eigen::Vector3f& q,
   return best.Result(nearest, distance_sq_m2);
 }
 
-void NearbyPoints::Reset(float radius_m) {
+void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
+  map_ = &map;
+  generation_ = map.generation();
   radius_ = radius_m;
   anchors_.clear();
   listed_.clear();
@@ -221,7 +226,7 @@ void NearbyPoints::Reset(float radius_m) {
   begin_.assign(1, 0);
 }
 
-void NearbyPoints::Add(const VoxelMap& map, const Eigen::Vector3f& anchor) {
+void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
   // A relative slack of 1e-5 (over 1000 float roundings) keeps a point whose distance rounds
   // just above the radius: the exactness argument of the header needs every point within it.
   const float keep = radius_ * (1.0f + 1e-5f);
@@ -229,7 +234,7 @@ void NearbyPoints::Add(const VoxelMap& map, const Eigen::Vector3f& anchor) {
   const std::size_t start = xyz_.size();
   const std::size_t max_floats = start + 3 * kMaxListPoints;
   bool listed = true;
-  map.ForEachPointInBox(anchor, keep, [&](const float* p) {
+  map_->ForEachPointInBox(anchor, keep, [&](const float* p) {
     const float dx = p[0] - anchor.x();
     const float dy = p[1] - anchor.y();
     const float dz = p[2] - anchor.z();
@@ -253,8 +258,8 @@ bool NearbyPoints::Nearest(const VoxelMap& map,
                            Eigen::Vector3f* nearest,
                            float* distance_sq_m2) const {
   const float reach = radius_ - max_distance_m;
-  if (i >= anchors_.size() || listed_[i] == 0 || reach < 0.0f ||
-      (q - anchors_[i]).squaredNorm() > reach * reach) {
+  if (&map != map_ || map.generation() != generation_ || i >= anchors_.size() || listed_[i] == 0 ||
+      reach < 0.0f || (q - anchors_[i]).squaredNorm() > reach * reach) {
     return map.Nearest(q, max_distance_m, nearest, distance_sq_m2);
   }
   NearestOf best(q, max_distance_m);

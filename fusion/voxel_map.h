@@ -154,6 +154,9 @@ class VoxelMap {
                        Eigen::Matrix3d* covariance) const;
 
   std::size_t NumVoxels() const { return keys_.size(); }
+  // Counts the changes of the map's points (AddPoints, RemoveFar, Clear): what was read from it
+  // is still its content while the generation is the same.
+  std::uint64_t generation() const { return generation_; }
   std::size_t NumPoints() const;
   std::vector<Eigen::Vector3f> Points() const;
   // Bytes held by the map's arrays (its memory bound).
@@ -175,6 +178,7 @@ class VoxelMap {
   std::vector<float> points_;          // per voxel: max_points_ x (x, y, z)
   std::vector<std::int32_t> table_;    // open addressing: voxel index or -1
   std::uint64_t mask_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 // The map points near each of a list of anchor points, gathered once, so that repeated
@@ -186,20 +190,20 @@ class VoxelMap {
 // order, which decides between equally near points. A query that has moved further goes to the
 // map, and so does every query of an anchor with more than kMaxListPoints map points near it (a
 // wide radius in a dense map), which bounds the lists' memory at 12 bytes x kMaxListPoints per
-// anchor.
+// anchor, and every query once the map is another or has changed since the lists were gathered.
 class NearbyPoints {
  public:
   static constexpr std::size_t kMaxListPoints = 256;
 
-  // Empties the lists (keeping their memory); anchors added next gather the map points within
-  // `radius_m` of them.
-  void Reset(float radius_m);
+  // Empties the lists (keeping their memory); anchors added next gather the points of `map`
+  // (which must outlive the lists) within `radius_m` of them.
+  void Reset(const VoxelMap& map, float radius_m);
   // Appends an anchor and the map points within the radius of it (index: the anchors so far).
-  void Add(const VoxelMap& map, const Eigen::Vector3f& anchor);
+  void Add(const Eigen::Vector3f& anchor);
   std::size_t size() const { return anchors_.size(); }
   std::size_t listed_points() const { return xyz_.size() / 3; }
 
-  // VoxelMap::Nearest of q, where q is anchor i moved.
+  // map.Nearest(q, ...), where q is anchor i moved.
   bool Nearest(const VoxelMap& map,
                std::size_t i,
                const Eigen::Vector3f& q,
@@ -208,6 +212,8 @@ class NearbyPoints {
                float* distance_sq_m2) const;
 
  private:
+  const VoxelMap* map_ = nullptr;
+  std::uint64_t generation_ = 0;  // the map's when the lists were gathered
   float radius_ = 0.0f;
   std::vector<Eigen::Vector3f> anchors_;
   std::vector<std::uint32_t> begin_;  // list of anchor i: xyz_[3 begin_[i], 3 begin_[i + 1])

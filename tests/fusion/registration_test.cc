@@ -57,7 +57,7 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   map.AddPoints(pts);
   const float tau = 0.2f;
   NearbyPoints near;
-  near.Reset(1.5f * tau);
+  near.Reset(map, 1.5f * tau);
   std::vector<Eigen::Vector3f> anchors;
   for (int i = 0; i < 400; ++i) {
     anchors.emplace_back(static_cast<float>(rng.Uniform(-4, 4)),
@@ -65,7 +65,7 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
                          static_cast<float>(rng.Uniform(-1, 1)));
   }
   anchors.emplace_back(8.5f, 0.25f, 0.25f);
-  for (const Eigen::Vector3f& a : anchors) near.Add(map, a);
+  for (const Eigen::Vector3f& a : anchors) near.Add(a);
   ASSERT_EQ(near.size(), anchors.size());
   int from_lists = 0;
   for (std::size_t i = 0; i < anchors.size(); ++i) {
@@ -108,10 +108,10 @@ TEST(NearbyPoints, AnAnchorWithTooManyPointsNearItKeepsNoList) {
   VoxelMap map(0.5, 400);
   map.AddPoints(pts);
   NearbyPoints near;
-  near.Reset(1.5f);
-  near.Add(map, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  near.Reset(map, 1.5f);
+  near.Add(Eigen::Vector3f(0.5f, 0.5f, 0.5f));
   EXPECT_EQ(near.listed_points(), 0u);
-  near.Add(map, Eigen::Vector3f(5.3f, 0.3f, 0.3f));
+  near.Add(Eigen::Vector3f(5.3f, 0.3f, 0.3f));
   EXPECT_EQ(near.listed_points(), 1u);
   const Eigen::Vector3f q(0.55f, 0.5f, 0.45f);
   Eigen::Vector3f expected, got;
@@ -122,6 +122,26 @@ TEST(NearbyPoints, AnAnchorWithTooManyPointsNearItKeepsNoList) {
   EXPECT_EQ(got_d2, expected_d2);
   ASSERT_TRUE(near.Nearest(map, 1, Eigen::Vector3f(5.3f, 0.3f, 0.3f), 1.0f, &got, &got_d2));
   EXPECT_EQ(got, Eigen::Vector3f(5.2f, 0.2f, 0.2f));
+}
+
+// Lists gathered before the map changed (a scan added, far voxels removed) would answer for the
+// old map: the queries go to the map as it is now, as they do for another map.
+TEST(NearbyPoints, AChangedMapIsSearchedAsItIsNow) {
+  VoxelMap map(0.5, 20);
+  map.AddPoints({Eigen::Vector3f(0.30f, 0.2f, 0.2f)});
+  NearbyPoints near;
+  near.Reset(map, 0.3f);
+  const Eigen::Vector3f q(0.45f, 0.2f, 0.2f);
+  near.Add(q);
+  Eigen::Vector3f nn;
+  float d2 = 0.0f;
+  ASSERT_TRUE(near.Nearest(map, 0, q, 0.2f, &nn, &d2));
+  EXPECT_EQ(nn, Eigen::Vector3f(0.30f, 0.2f, 0.2f));
+  map.AddPoints({Eigen::Vector3f(0.55f, 0.2f, 0.2f)});  // nearer, in the next voxel, not listed
+  ASSERT_TRUE(near.Nearest(map, 0, q, 0.2f, &nn, &d2));
+  EXPECT_EQ(nn, Eigen::Vector3f(0.55f, 0.2f, 0.2f));
+  VoxelMap other(0.5, 20);
+  EXPECT_FALSE(near.Nearest(other, 0, q, 0.2f, &nn, &d2));
 }
 
 TEST(VoxelMap, CapsPointsPerVoxelAndRemovesFarVoxels) {
