@@ -77,8 +77,16 @@ struct GnssConfig {
   // than a wrong integer fix survives before the satellites' motion exposes it (tens of seconds,
   // an assumption: REALISM-FACTS part 2 sec. 4 found no published duration).
   double realign_s = 60.0;
-  // Largest adaptive scale of the drift noise (gnss_filter.h); 1 = off, the default: the test
-  // cannot tell a drifting odometry from an unmodelled receiver bias (NLOS multipath).
+  // Largest adaptive scale of the drift noise and of the levelling (gnss_filter.h, AdaptDrift);
+  // 1 = off, the default. The scale grows (x1.05 per fix) only while accepted RTK-fixed fixes
+  // show a mean innovation the model calls impossible; 1000 (in variance: 32x the registration's
+  // sigma, about 3 cm per keyframe against the 1 mm floor) gives room for the 7 mm per metre climb
+  // of a 16-beam odometry's tilted frame within a few keyframes. Measured with 1000, every
+  // scenario over seeds 1-5: vineyard seed 2 0.298 -> 0.128 m, seed 1 0.161 -> 0.083 m, vlp16
+  // seed 3 0.113 -> 0.052 m, nothing worse by more than 3 %. Not the default because of the
+  // field preset: its RTK-fixed fixes carry NLOS multipath the receiver model does not know, the
+  // vertical test fires on it, and the levelling then tilts the output (rotation ATE 0.19 -> 1.0
+  // deg at seed 6, 0.44 deg at seed 5, above lio's 0.25 deg).
   double drift_scale_max = 1.0;
   // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
   // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "common/units.h"
@@ -19,7 +20,8 @@ constexpr int kPsiC = 7;
 constexpr int kB = 8;
 constexpr int kL = 11;
 constexpr int kPsiE = 12;
-constexpr int kTilt = 13;  // (roll, pitch) of the track
+constexpr int kTilt = 13;   // (roll, pitch) of the track
+constexpr int kLevel = 15;  // (roll, pitch) of C: the odometry frame's levelling error
 
 Eigen::Matrix3d Yaw(double psi) {
   return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
@@ -63,8 +65,8 @@ void GnssFilter::Initialize(double t_s) {
   P_.block<3, 3>(kTg, kTg) = alignment_prior_;
   P_(kPsiG, kPsiG) = config_.alignment_sigma_rad * config_.alignment_sigma_rad;
   P_(kL, kL) = config_.latency_sigma_s * config_.latency_sigma_s;
-  // psi_c starts at 0 exactly (W is the body frame at the start; it grows by the drift), psi_e
-  // by the calibration's prior.
+  // psi_c and the levelling start at 0 exactly (W is the gravity-levelled body frame at the
+  // start; they grow by the drift), psi_e by the calibration's prior.
   P_(kPsiE, kPsiE) = config_.odometry_yaw_sigma_rad * config_.odometry_yaw_sigma_rad;
   P_(kTilt, kTilt) = P_(kTilt + 1, kTilt + 1) = P_(kPsiE, kPsiE);
   t_s_ = t_s;
@@ -73,16 +75,32 @@ void GnssFilter::Initialize(double t_s) {
   initialized_ = true;
 }
 
-void GnssFilter::AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3d& p_odom) {
+void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
+                          const Eigen::Vector3d& p_odom) {
   if (!initialized_) return;
-  // A drift (dt, dpsi) about the output position q = R(psi_c) p + t_c: t_c' = t_c + R(psi_c) dt -
-  // dpsi S R(psi_c) p, psi_c' = psi_c + dpsi.
-  const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
-  Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+  // A drift (dt, dw) (dw = (roll, pitch, yaw), about W's axes) about the output position
+  // q = R_c p + t_c: R_c' = (I + [dw]x) R_c, t_c' = t_c + R_c dt - dw x (R_c p), so the track
+  // turns about q from here on (to first order in dw; R_c = Rx Ry Rz takes dw on its angles).
+  const Eigen::Matrix3d Rc = CorrectionRotation();
+  const Eigen::Vector3d q = Rc * TrackRotation() * p_odom;
+  Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Zero();
   G.topLeftCorner<3, 3>() = Rc;
-  G.block<3, 1>(0, 3) = -YawDerivative(Rc * TrackRotation() * p_odom);
-  G(3, 3) = 1.0;
-  P_.block<4, 4>(kTc, kTc) += drift_scale_ * (G * cov_local * G.transpose());
+  G.block<3, 1>(0, 3) = -Eigen::Vector3d::UnitX().cross(q);
+  G.block<3, 1>(0, 4) = -Eigen::Vector3d::UnitY().cross(q);
+  G.block<3, 1>(0, 5) = -YawDerivative(q);
+  G.bottomRightCorner<3, 3>().setIdentity();
+  // The adaptive scales (AdaptDrift): the horizontal one on t_c's x and y, the vertical one on
+  // its height and on the levelling, which turns the track up or down; the yaw keeps the
+  // registration's own.
+  Eigen::Matrix<double, 6, 1> root;
+  root << std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.y()),
+      std::sqrt(drift_scale_.y()), std::sqrt(drift_scale_.y()), 1.0;
+  const Eigen::Matrix<double, 6, 6> Q =
+      root.asDiagonal() * (G * cov_local * G.transpose()) * root.asDiagonal();
+  // State order: t_c (kTc..kTc+2), psi_c (kPsiC), level (kLevel, kLevel+1).
+  constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) P_(idx[i], idx[j]) += Q(i, j);
 }
 
 void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
@@ -97,6 +115,7 @@ void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
     status_ = status;
     have_previous_ = false;
     mean_innovation_.setZero();
+    mean_weight_ = 0.0;
   } else {
     const double dt = std::max(0.0, t_s - t_s_);
     const double phi = std::exp(-dt / config_.bias_tau_s[static_cast<std::size_t>(s)]);
@@ -113,7 +132,7 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
                                     const Eigen::Vector3d& v,
                                     Eigen::Matrix<double, 3, kN>* H) const {
   const Eigen::Matrix3d Rg = Yaw(x_(kPsiG));
-  const Eigen::Matrix3d Rc = Yaw(x_(kPsiC));
+  const Eigen::Matrix3d Rc = CorrectionRotation();
   const Eigen::Matrix3d Re = TrackRotation();
   // D turns the body track, not the lever arm (it is carried by the attitude).
   const Eigen::Vector3d body_turned = Re * (p - lever);
@@ -124,7 +143,11 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
   H->block<3, 3>(0, kTg).setIdentity();
   H->col(kPsiG) = YawDerivative(Rg * q);
   H->block<3, 3>(0, kTc) = Rg;
-  H->col(kPsiC) = Rg * YawDerivative(Rc * in_c);
+  // psi_c and the levelling as left perturbations of R_c (exact at zero tilt).
+  const Eigen::Vector3d turned = Rc * in_c;
+  H->col(kPsiC) = Rg * YawDerivative(turned);
+  H->col(kLevel) = Rg * Eigen::Vector3d::UnitX().cross(turned);
+  H->col(kLevel + 1) = Rg * Eigen::Vector3d::UnitY().cross(turned);
   // The track's yaw: its Jacobian taken as a left perturbation (z x D b) at the current D, exact
   // at D = I and off by second order for the small angles of a calibration error.
   H->col(kPsiE) = Rg * Rc * YawDerivative(body_turned);
@@ -135,16 +158,54 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
   return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(kB) - v_w * x_(kL);
 }
 
-void GnssFilter::AdaptDrift(const Eigen::Vector3d& y, const Eigen::Matrix3d& S) {
-  const int n = std::max(1, config_.adaptive_window);
-  mean_innovation_ += (y - mean_innovation_) / n;
-  const double t = (2.0 * n - 1.0) * mean_innovation_.dot(S.ldlt().solve(mean_innovation_));
-  if (!std::isfinite(t)) return;
-  if (t > config_.gate_chi2) {
-    drift_scale_ = std::min(config_.drift_scale_max, 1.05 * drift_scale_);
-  } else if (t < 3.0) {
-    drift_scale_ = std::max(1.0, 0.995 * drift_scale_);
+void GnssFilter::AdaptDrift(double dt_s,
+                            GnssStatus status,
+                            const Eigen::Vector3d& y,
+                            const Eigen::Matrix3d& S) {
+  // The running mean has a time constant of kDriftWindowBiasTaus correlation times of the
+  // status's bias. The mean of a Gauss-Markov process (autocovariance sigma^2 exp(-|t| / tau))
+  // over T >> tau has the variance 2 sigma^2 tau / T (the integral of the autocovariance), as
+  // white noise would, so the bias state cannot hide a persistent innovation there by sitting far
+  // out in its stationary law, as it can over one tau (vineyard, seed 2: the vertical bias of
+  // the fixed fixes at 5 sigma, taking half of lio's 0.5 m climb).
+  constexpr double kDriftWindowBiasTaus = 4.0;
+  // Only RTK fixed solutions teach the scales; the others let them relax. A fixed solution's
+  // error is centimetres (Groves 2013, sec. 10.4), far below the drift it reveals; a float or
+  // single one's is decimetres to metres and not the model's Gauss-Markov process (ambiguities
+  // converging after a status change, multipath), so its innovations share a sign for tens of
+  // seconds with no drift at all (dense_canopy, seed 1: the drift scale grew to 1000 on a float
+  // period and glio followed it, 0.044 -> 0.108 m).
+  if (status != GnssStatus::kFixed) {
+    drift_scale_ = (0.995 * drift_scale_).cwiseMax(1.0);
+    return;
   }
+  const double tau = config_.bias_tau_s[static_cast<std::size_t>(status)];
+  const double alpha = std::clamp(dt_s / (kDriftWindowBiasTaus * tau), 1e-4, 1.0);
+  mean_innovation_ += alpha * (y - mean_innovation_);
+  // Of white innovations of covariance S, this mean has the covariance v S, v the sum of its
+  // squared weights (S alpha / (2 - alpha) in the steady state; after a reset or an outage, when
+  // one fix carries a large weight, nearer that fix's own S).
+  mean_weight_ = (1.0 - alpha) * (1.0 - alpha) * mean_weight_ + alpha * alpha;
+  const double w = 1.0 / mean_weight_;
+  // The running mean's horizontal and vertical parts against their own marginal covariances
+  // (the blocks of S / w), each against chi^2 at 99.9 % for its degrees of freedom. Apart because
+  // their drifts have different causes: the horizontal one the along-row slip and the yaw, the
+  // vertical one the levelling of the odometry frame (a pitch error of the map turns the track up
+  // or down, 16-beam vlp16 and vineyard: lio's track climbs 0.5 m over an 80 m row).
+  const Eigen::Vector2d mh = mean_innovation_.head<2>();
+  const double th = w * mh.dot(S.topLeftCorner<2, 2>().ldlt().solve(mh));
+  const double tv = w * mean_innovation_.z() * mean_innovation_.z() / S(2, 2);
+  // Grows past the gate, relaxes below the statistic's expectation (its degrees of freedom).
+  const auto adapt = [&](double t, double gate, double dof, double* scale) {
+    if (!std::isfinite(t)) return;
+    if (t > gate) {
+      *scale = std::min(config_.drift_scale_max, 1.05 * *scale);
+    } else if (t < dof) {
+      *scale = std::max(1.0, 0.995 * *scale);
+    }
+  };
+  adapt(th, config_.drift_gate_chi2_2dof, 2.0, &drift_scale_.x());
+  adapt(tv, config_.drift_gate_chi2_1dof, 1.0, &drift_scale_.y());
 }
 
 void GnssFilter::Adapt(GnssStatus status, double nis) {
@@ -164,6 +225,7 @@ GnssDecision GnssFilter::Update(double t_s,
                                 double sigma_m,
                                 const Eigen::Matrix3d& reg_cov,
                                 const Eigen::Vector3d& lever_odom) {
+  const double dt_s = std::max(0.0, t_s - t_s_);
   PropagateBias(t_s, status, sigma_m);
   const auto s = static_cast<std::size_t>(status);
   const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
@@ -174,9 +236,12 @@ GnssDecision GnssFilter::Update(double t_s,
   const Eigen::Matrix3d S = HPHt + white;
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
   last_nis_ = y.dot(S_ldlt.solve(y));
-  // The adaptive factor learns from the NIS without its own inflation.
-  Adapt(status, y.dot((HPHt + white_raw).ldlt().solve(y)));
-  AdaptDrift(y, S);
+  // The white inflation learns from the innovations' spread about their running mean (without
+  // its own inflation), the drift scales from that mean (AdaptDrift, accepted fixes only): a
+  // drift the model lacks shows in the mean, and taken as white noise it would make the fixes
+  // count less, the opposite of what it calls for.
+  const Eigen::Vector3d spread = y - mean_innovation_;
+  Adapt(status, spread.dot((HPHt + white_raw).ldlt().solve(spread)));
   if (!std::isfinite(last_nis_) || last_nis_ > config_.gate_chi2) {
     if (!rejecting_) {
       rejecting_ = true;
@@ -190,7 +255,7 @@ GnssDecision GnssFilter::Update(double t_s,
 
   // Displacement test against the previous accepted fix of this status: the fix's displacement
   // against the odometry's, both carried into the GNSS-aligned frame by the current state.
-  const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * Yaw(x_(kPsiC)) * TrackRotation();
+  const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * CorrectionRotation() * TrackRotation();
   if (have_previous_ && t_s - prev_t_s_ <= config_.displacement_window_s) {
     const double phi = std::exp(-(t_s - prev_t_s_) / config_.bias_tau_s[s]);
     const Eigen::Matrix3d bias_change =
@@ -201,6 +266,10 @@ GnssDecision GnssFilter::Update(double t_s,
     if (!std::isfinite(chi2) || chi2 > config_.gate_chi2)
       return GnssDecision::kRejectedDisplacement;
   }
+
+  // Only a fix both gates accepted teaches the drift scales: a fault (a false fix, a multipath
+  // jump) must not turn the odometry's drift up and be followed.
+  AdaptDrift(dt_s, status, y, S);
 
   // Kalman update (Joseph form, valid for any gain). The track's rotation D is a consider
   // state of the fixes (Schmidt-Kalman filter: S. F. Schmidt 1966; D. Simon, Optimal State
@@ -270,7 +339,7 @@ void GnssFilter::Realign(const Eigen::Vector3d& y) {
 
 Eigen::Isometry3d GnssFilter::Correction() const {
   Eigen::Isometry3d C = Eigen::Isometry3d::Identity();
-  C.linear() = Yaw(x_(kPsiC));
+  C.linear() = CorrectionRotation();
   C.translation() = x_.segment<3>(kTc);
   return C;
 }
@@ -286,7 +355,14 @@ Eigen::Isometry3d GnssFilter::Output(const Eigen::Isometry3d& T_odom_body) const
 }
 
 Eigen::Vector3d GnssFilter::OutputVelocity(const Eigen::Vector3d& v_odom) const {
-  return Yaw(x_(kPsiC)) * TrackRotation() * v_odom;
+  return CorrectionRotation() * TrackRotation() * v_odom;
+}
+
+Eigen::Matrix3d GnssFilter::CorrectionRotation() const {
+  return (Eigen::AngleAxisd(x_(kLevel), Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(x_(kLevel + 1), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(x_(kPsiC), Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
 }
 
 Eigen::Matrix3d GnssFilter::TrackRotation() const {

@@ -58,18 +58,31 @@
 // once accepted into T_W_G. The T_W_G correction returns to its prior and the drift covariance
 // grows by the innovation, and the next fixes decide between them.
 // Adaptive noise (innovation-based adaptive estimation, Mohamed & Schwarz, J. Geodesy 73:193,
-// 1999), over the last `adaptive_window` fixes:
-//   - per status, the mean normalised innovation squared inflates the white variance when it
+// 1999):
+//   - per status, over the last `adaptive_window` fixes, the mean normalised innovation squared
+//     of the innovations' spread about their running mean inflates the white variance when it
 //     exceeds 1, and relaxes back;
-//   - the mean innovation itself: the innovations of a consistent filter are white, so their
-//     running mean over N fixes has about S / (2N - 1) as covariance. A mean beyond the chi^2 gate
-//     is an error the model calls impossible, slow and not explained by the bias: the odometry
-//     drifts faster than its registration covariance says (the covariance of ICP is known to be
-//     optimistic: Brossard et al., ICRA 2020). The drift noise is then scaled up (x1.05 per fix,
-//     at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1. Off by
-//     default: under the field preset's NLOS multipath the test fires on the receiver's
-//     unmodelled bias as well, and the scaled drift then let glio follow it (ATE 0.048 m
-//     against lio's 0.029 m, seed 2).
+//   - the running mean itself (AdaptDrift), over four correlation times of the status's bias
+//     (there the bias state cannot hide a persistent error): the innovations of a consistent
+//     filter are white, so the mean has the covariance v S, v the sum of its squared weights. A
+//     mean past the chi^2 gate (horizontal 2 DoF, vertical 1 DoF, apart) is an error the model
+//     calls impossible, slow and not explained by the bias: the odometry drifts faster than its
+//     registration covariance says (the covariance of ICP is known to be optimistic: Brossard et
+//     al., ICRA 2020). That axis's drift noise is then scaled up (x1.05 per fix, at most
+//     drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1. Only accepted RTK-fixed
+//     fixes teach it: a false fix or a multipath jump is gated out first, and a float or single
+//     solution's error is neither small enough nor the model's Gauss-Markov process (ambiguities
+//     converging after a status change), so it would raise the scale with no drift at all and
+//     glio would follow it (dense_canopy, seed 1: 0.044 -> 0.108 m; false_fix: 0.012 -> 0.051 m
+//     when rejected fixes counted).
+// Levelling (the roll and pitch of C, beyond the paper): W is levelled by gravity at the start,
+// but the odometry frame can tilt after it, the map and every later pose with it, when the
+// registration's roll and pitch are weak: a 16-beam scan on bumpy ground (vlp16 and vineyard,
+// seed 2: lio's attitude 0.4 deg off in pitch from the first 10 m on, its track climbing 0.5 m
+// over an 80 m row and sinking back on the next). The levelling grows by the registration's
+// roll and pitch covariance at each keyframe (scaled with the vertical drift), and the fixes'
+// heights correct it; the output turns by it, positions and attitude. It differs from the
+// track's tilt above, which tilts the track and not the attitude.
 #pragma once
 
 #include <Eigen/Core>
@@ -116,9 +129,12 @@ struct GnssFilterConfig {
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;
-  // 1: off (the default; see Config::gnss_drift_scale_max).
+  // Largest adaptive scale of the drift noise (AdaptDrift); 1, the default, turns the adaptation
+  // off (Config::gnss_drift_scale_max says why).
   double drift_scale_max = 1.0;
-  double adaptive_max = 100.0;  // largest inflation of the white variance
+  double drift_gate_chi2_2dof = 13.82;  // chi^2(2 DoF) at 99.9 %: the horizontal mean innovation
+  double drift_gate_chi2_1dof = 10.83;  // chi^2(1 DoF) at 99.9 %: the vertical one
+  double adaptive_max = 100.0;          // largest inflation of the white variance
 };
 
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
@@ -161,7 +177,7 @@ class CourseWindow {
 
 class GnssFilter {
  public:
-  static constexpr int kN = 15;  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2)
+  static constexpr int kN = 17;  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2)
   using Vec = Eigen::Matrix<double, kN, 1>;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
@@ -170,9 +186,10 @@ class GnssFilter {
   const GnssFilterConfig& config() const { return config_; }
   // Starts the filter (the first fix after T_W_G's yaw is known).
   void Initialize(double t_s);
-  // Drift of the odometry at a keyframe: `cov_local` is the covariance of (t, yaw) of the
-  // keyframe's registration with the rotation about the sensor at `p_odom` (the odometry frame).
-  void AddDrift(const Eigen::Matrix4d& cov_local, const Eigen::Vector3d& p_odom);
+  // Drift of the odometry at a keyframe: `cov_local` is the covariance of (t, roll, pitch, yaw)
+  // of the keyframe's registration with the rotation about the sensor at `p_odom` (the odometry
+  // frame).
+  void AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local, const Eigen::Vector3d& p_odom);
   // One fix: z the antenna in W through the initial alignment, p_odom the odometry's antenna at
   // the fix time, v_world its velocity, sigma_m the fix's 1-sigma (reported, floored by status),
   // reg_cov the registration's translation covariance (white odometry noise), lever_odom the
@@ -190,7 +207,7 @@ class GnssFilter {
   // chi^2 gate; true if the crab did.
   bool UpdateCourse(const CourseSample& sample);
 
-  // C: odometry frame -> W (without psi_e).
+  // C: odometry frame -> W (without psi_e): R_c = Rx(level roll) Ry(level pitch) Rz(psi_c), t_c.
   Eigen::Isometry3d Correction() const;
   // The published pose of an odometry pose: C D T D^-1, D the yaw psi_e about the body origin
   // (positions turn by psi_c + psi_e, the heading by psi_c).
@@ -207,10 +224,14 @@ class GnssFilter {
   double track_yaw_rad() const { return x_(12); }
   // The track's roll and pitch (rotations about W's x and y through the odometry origin).
   Eigen::Vector2d track_tilt_rad() const { return x_.segment<2>(13); }
+  // The levelling error of the odometry frame (C's roll and pitch about W's x and y).
+  Eigen::Vector2d level_rad() const { return x_.segment<2>(15); }
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
   int realignments() const { return realignments_; }
-  double drift_scale() const { return drift_scale_; }
+  // The adaptive scales of the horizontal and the vertical drift (AdaptDrift); the larger.
+  const Eigen::Vector2d& drift_scales() const { return drift_scale_; }
+  double drift_scale() const { return drift_scale_.maxCoeff(); }
   const Eigen::Vector3d bias() const { return x_.segment<3>(8); }
 
  private:
@@ -220,7 +241,10 @@ class GnssFilter {
                           Eigen::Matrix<double, 3, kN>* H) const;
   void PropagateBias(double t_s, GnssStatus status, double sigma_m);
   void Adapt(GnssStatus status, double nis);
-  void AdaptDrift(const Eigen::Vector3d& innovation, const Eigen::Matrix3d& S);
+  void AdaptDrift(double dt_s,
+                  GnssStatus status,
+                  const Eigen::Vector3d& innovation,
+                  const Eigen::Matrix3d& S);
   void Realign(const Eigen::Vector3d& innovation);
   // A scalar measurement y = h x + n, var r (y: the innovation), chi^2(1)-gated.
   bool ScalarUpdate(const Vec& h, double innovation, double r);
@@ -232,6 +256,8 @@ class GnssFilter {
                const Eigen::Matrix<double, M, 1>& y);
   // D: Rx(roll) Ry(pitch) Rz(psi_e) of the track.
   Eigen::Matrix3d TrackRotation() const;
+  // R_c: Rx Ry (the levelling) Rz(psi_c) of the correction C.
+  Eigen::Matrix3d CorrectionRotation() const;
 
   GnssFilterConfig config_;
   bool initialized_ = false;
@@ -247,8 +273,9 @@ class GnssFilter {
   int realignments_ = 0;
   int course_updates_ = 0;
   int course_rejected_ = 0;
-  double drift_scale_ = 1.0;
+  Eigen::Vector2d drift_scale_ = Eigen::Vector2d::Ones();
   Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
+  double mean_weight_ = 0.0;  // sum of the squared weights of mean_innovation_'s fixes
   Eigen::Matrix3d alignment_prior_ = Eigen::Matrix3d::Identity();
   // Displacement test: the previous accepted fix of the same status.
   bool have_previous_ = false;

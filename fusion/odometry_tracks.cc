@@ -123,12 +123,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   gnss_counts_.track_roll_deg = filter_.track_tilt_rad().x() * glio::units::kRadToDeg;
   gnss_counts_.track_pitch_deg = filter_.track_tilt_rad().y() * glio::units::kRadToDeg;
   if (drifted) {
-    Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
-    q.topLeftCorner<3, 3>() = reg_cov_.topLeftCorner<3, 3>();
-    q.topRightCorner<3, 1>() = reg_cov_.block<3, 1>(0, 5);
-    q.bottomLeftCorner<1, 3>() = reg_cov_.block<1, 3>(5, 0);
-    q(3, 3) = reg_cov_(5, 5);
-    filter_.AddDrift(q, sensor_odom);
+    filter_.AddDrift(reg_cov_, sensor_odom);
   }
 }
 

@@ -20,11 +20,14 @@ using glio::units::kDegToRad;
 namespace fusion {
 namespace {
 
-// Drift covariance of one keyframe: (t, yaw) with these 1-sigmas.
-Eigen::Matrix4d Drift(double sigma_t_m, double sigma_yaw_rad) {
-  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+using DriftCov = Eigen::Matrix<double, 6, 6>;
+
+// Drift covariance of one keyframe: (t, roll, pitch, yaw) with these 1-sigmas.
+DriftCov Drift(double sigma_t_m, double sigma_yaw_rad, double sigma_tilt_rad = 0.0) {
+  DriftCov q = DriftCov::Zero();
   q.topLeftCorner<3, 3>().diagonal().setConstant(sigma_t_m * sigma_t_m);
-  q(3, 3) = sigma_yaw_rad * sigma_yaw_rad;
+  q(3, 3) = q(4, 4) = sigma_tilt_rad * sigma_tilt_rad;
+  q(5, 5) = sigma_yaw_rad * sigma_yaw_rad;
   return q;
 }
 
@@ -45,7 +48,7 @@ struct Drive {
            Gnss gnss,
            GnssStatus status,
            double sigma_m,
-           const Eigen::Matrix4d& drift) {
+           const DriftCov& drift) {
     const double t_end = t + duration_s;
     for (; t < t_end - 1e-9; t += 0.1) {
       const Eigen::Vector3d truth(t, 0.0, 0.0);
@@ -184,19 +187,20 @@ TEST(GnssFilter, OdometryDriftIsCorrectedByExactGnss) {
   EXPECT_LT((d.Output(drifting(p)) - p).norm(), 0.05);
 }
 
-// The odometry drifts 10 cm per keyframe but claims 1 mm: with the adaptive drift noise the
-// running mean innovation scales the drift up and exact GNSS pulls the output back; without it
-// the output keeps the drift (the default, gnss_filter.h says why).
+// From 30 m on the odometry slips along the row by 1 cm per metre (5 cm per keyframe; a scan that
+// repeats every tree pitch) but claims 1 mm per keyframe: with the adaptive drift noise the running
+// mean innovation scales the horizontal drift up and exact GNSS pulls the output back; without it
+// the output keeps the drift. (A jump past the innovation gate teaches nothing: it is a fault, and
+// 60 s of rejections re-align.)
 TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
   auto drifting = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    const double steps = std::floor(std::max(0.0, p.x() - 30.0) / 5.0 + 1e-6);
-    return p + Eigen::Vector3d(0.0, 0.1 * steps, 0.0);
+    return p + Eigen::Vector3d(0.01 * std::max(0.0, p.x() - 30.0), 0.0, 0.0);
   };
   double error[2] = {0.0, 0.0};
   double scale[2] = {0.0, 0.0};
   for (int adaptive = 0; adaptive < 2; ++adaptive) {
     GnssFilterConfig c;
-    c.drift_scale_max = adaptive ? 1e4 : 1.0;
+    c.drift_scale_max = adaptive ? 1e3 : 1.0;
     Drive d(c);
     d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
     d.Run(60.0, drifting, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
@@ -207,7 +211,44 @@ TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
   EXPECT_EQ(scale[0], 1.0);
   EXPECT_GT(error[0], 0.5);
   EXPECT_GT(scale[1], 10.0);
-  EXPECT_LT(error[1], 0.2 * error[0]);
+  // 0.57 -> 0.26 m: the random-walk drift lags the ramp, and the latency state (along the
+  // motion too) keeps a part.
+  EXPECT_LT(error[1], 0.5 * error[0]);
+}
+
+// A levelling error of the odometry frame: after 10 m the map is pitched by 0.4 deg (a sparse
+// 16-beam scan on bumpy ground: vlp16 and vineyard), so the track climbs 0.49 m over the next
+// 70 m, while the registration claims 0.015 deg of tilt per keyframe. The fixes' heights show the
+// climb; the vertical drift scale grows, the levelling state takes the pitch back, and the output
+// comes back to the level truth. The horizontal scale stays 1: nothing is wrong there.
+TEST(GnssFilter, LevellingErrorOfTheOdometryIsCorrectedFromTheFixesHeights) {
+  const double err = 0.4 * kDegToRad;
+  const Eigen::Vector3d c(10.0, 0.0, 0.0);
+  auto pitched = [err, c](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    if (p.x() <= c.x()) return p;
+    return c + Eigen::AngleAxisd(-err, Eigen::Vector3d::UnitY()) * (p - c);
+  };
+  const DriftCov claimed = Drift(0.001, 0.001 * kDegToRad, 0.015 * kDegToRad);
+  double error[2] = {0.0, 0.0};
+  for (int adaptive = 0; adaptive < 2; ++adaptive) {
+    GnssFilterConfig config;
+    config.drift_scale_max = adaptive ? 1e3 : 1.0;
+    Drive d(config);
+    d.Run(80.0, pitched, kExact, GnssStatus::kFixed, 0.02, claimed);
+    const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
+    ASSERT_GT((pitched(p) - p).norm(), 0.45);
+    error[adaptive] = (d.Output(pitched(p)) - p).norm();
+    if (adaptive == 1) {
+      EXPECT_GT(d.filter.drift_scales().y(), 10.0);
+      EXPECT_EQ(d.filter.drift_scales().x(), 1.0);
+      EXPECT_NEAR(d.filter.level_rad().y(), err, 0.25 * err);
+    }
+  }
+  // Without the scale the levelling drifts only by the claimed 0.015 deg per keyframe and takes
+  // back a third of the climb; with it, nine tenths.
+  EXPECT_GT(error[0], 0.12);
+  EXPECT_LT(error[1], 0.1);
+  EXPECT_LT(error[1], 0.6 * error[0]);
 }
 
 TEST(GnssFilter, YawErrorOfTheOdometryIsRecoveredOnAStraightDrive) {
