@@ -32,6 +32,22 @@ Eigen::Vector3d YawDerivative(const Eigen::Vector3d& rotated) {
   return {-rotated.y(), rotated.x(), 0.0};
 }
 
+// The derivative of a rotated vector v by a small rotation about W's x, y and z (columns
+// e_i x v = -[v]x e_i); column z is YawDerivative(v).
+Eigen::Matrix3d RotationDerivative(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d d;
+  d << 0.0, v.z(), -v.y(), -v.z(), 0.0, v.x(), v.y(), -v.x(), 0.0;
+  return d;
+}
+
+// Rx(roll) Ry(pitch) Rz(yaw): the track's rotation D and the correction's R_c.
+Eigen::Matrix3d RollPitchYaw(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
 // Vertical error of a GNSS solution, relative to its horizontal one. Assumption: 2 (the
 // vertical dilution of precision of an elevation-masked sky is about twice the horizontal one,
 // Groves 2013 sec. 9.4.3; the simulator's receiver model uses the same ratio).
@@ -85,9 +101,7 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
   const Eigen::Vector3d q = Rc * TrackRotation() * p_odom;
   Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Zero();
   G.topLeftCorner<3, 3>() = Rc;
-  G.block<3, 1>(0, 3) = -Eigen::Vector3d::UnitX().cross(q);
-  G.block<3, 1>(0, 4) = -Eigen::Vector3d::UnitY().cross(q);
-  G.block<3, 1>(0, 5) = -YawDerivative(q);
+  G.topRightCorner<3, 3>() = -RotationDerivative(q);
   G.bottomRightCorner<3, 3>().setIdentity();
   // The adaptive scales (AdaptDrift): the horizontal one on t_c's x and y, the vertical one on
   // its height and on the levelling, which turns the track up or down; the yaw keeps the
@@ -97,13 +111,13 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
       std::sqrt(drift_scale_.y()), std::sqrt(drift_scale_.y()), 1.0;
   const Eigen::Matrix<double, 6, 6> Q =
       root.asDiagonal() * (G * cov_local * G.transpose()) * root.asDiagonal();
-  // State order: t_c (kTc..kTc+2), psi_c (kPsiC), level (kLevel, kLevel+1).
+  // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) P_(idx[i], idx[j]) += Q(i, j);
+  P_(idx, idx) += Q;
 }
 
-void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
+double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
+  const double dt = std::max(0.0, t_s - t_s_);
   const int s = static_cast<int>(status);
   const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(sigma_m);
   if (status != status_) {
@@ -117,7 +131,6 @@ void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
     mean_innovation_.setZero();
     mean_weight_ = 0.0;
   } else {
-    const double dt = std::max(0.0, t_s - t_s_);
     const double phi = std::exp(-dt / config_.bias_tau_s[static_cast<std::size_t>(s)]);
     x_.segment<3>(kB) *= phi;
     P_.block<3, kN>(kB, 0) *= phi;
@@ -125,6 +138,7 @@ void GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
     P_.block<3, 3>(kB, kB) += (1.0 - phi * phi) * stationary;
   }
   t_s_ = t_s;
+  return dt;
 }
 
 Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
@@ -144,10 +158,10 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
   H->col(kPsiG) = YawDerivative(Rg * q);
   H->block<3, 3>(0, kTc) = Rg;
   // psi_c and the levelling as left perturbations of R_c (exact at zero tilt).
-  const Eigen::Vector3d turned = Rc * in_c;
-  H->col(kPsiC) = Rg * YawDerivative(turned);
-  H->col(kLevel) = Rg * Eigen::Vector3d::UnitX().cross(turned);
-  H->col(kLevel + 1) = Rg * Eigen::Vector3d::UnitY().cross(turned);
+  const Eigen::Matrix3d dturned = Rg * RotationDerivative(Rc * in_c);
+  H->col(kLevel) = dturned.col(0);
+  H->col(kLevel + 1) = dturned.col(1);
+  H->col(kPsiC) = dturned.col(2);
   // The track's yaw: its Jacobian taken as a left perturbation (z x D b) at the current D, exact
   // at D = I and off by second order for the small angles of a calibration error.
   H->col(kPsiE) = Rg * Rc * YawDerivative(body_turned);
@@ -225,8 +239,7 @@ GnssDecision GnssFilter::Update(double t_s,
                                 double sigma_m,
                                 const Eigen::Matrix3d& reg_cov,
                                 const Eigen::Vector3d& lever_odom) {
-  const double dt_s = std::max(0.0, t_s - t_s_);
-  PropagateBias(t_s, status, sigma_m);
+  const double dt_s = PropagateBias(t_s, status, sigma_m);
   const auto s = static_cast<std::size_t>(status);
   const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
   const Eigen::Matrix3d white = inflation_[s] * (white_raw - reg_cov) + reg_cov;
@@ -359,17 +372,11 @@ Eigen::Vector3d GnssFilter::OutputVelocity(const Eigen::Vector3d& v_odom) const 
 }
 
 Eigen::Matrix3d GnssFilter::CorrectionRotation() const {
-  return (Eigen::AngleAxisd(x_(kLevel), Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(x_(kLevel + 1), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(x_(kPsiC), Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
+  return RollPitchYaw(x_(kLevel), x_(kLevel + 1), x_(kPsiC));
 }
 
 Eigen::Matrix3d GnssFilter::TrackRotation() const {
-  return (Eigen::AngleAxisd(x_(kTilt), Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(x_(kTilt + 1), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(x_(kPsiE), Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
+  return RollPitchYaw(x_(kTilt), x_(kTilt + 1), x_(kPsiE));
 }
 
 namespace {

@@ -239,7 +239,8 @@ class GnssFilter {
                           const Eigen::Vector3d& lever_odom,
                           const Eigen::Vector3d& v_world,
                           Eigen::Matrix<double, 3, kN>* H) const;
-  void PropagateBias(double t_s, GnssStatus status, double sigma_m);
+  // The bias to t_s (a new process when the status changed); returns the time since the last fix.
+  double PropagateBias(double t_s, GnssStatus status, double sigma_m);
   void Adapt(GnssStatus status, double nis);
   void AdaptDrift(double dt_s,
                   GnssStatus status,

@@ -244,8 +244,8 @@ TEST(GnssFilter, LevellingErrorOfTheOdometryIsCorrectedFromTheFixesHeights) {
       EXPECT_NEAR(d.filter.level_rad().y(), err, 0.25 * err);
     }
   }
-  // Without the scale the levelling drifts only by the claimed 0.015 deg per keyframe and takes
-  // back a third of the climb; with it, nine tenths.
+  // Without the scale the levelling drifts only by the claimed 0.015 deg per keyframe and the
+  // output keeps a third of the climb (0.17 of 0.49 m); with it, a sixth (0.08 m).
   EXPECT_GT(error[0], 0.12);
   EXPECT_LT(error[1], 0.1);
   EXPECT_LT(error[1], 0.6 * error[0]);
