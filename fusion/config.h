@@ -83,8 +83,9 @@ struct GnssConfig {
   // sigma, about 3 cm per keyframe against the 1 mm floor) gives room for the 7 mm per metre climb
   // of a 16-beam odometry's tilted frame within a few keyframes. Measured with 1000, every
   // scenario over seeds 1-5: vineyard seed 2 0.298 -> 0.128 m, seed 1 0.161 -> 0.083 m, vlp16
-  // seed 3 0.113 -> 0.052 m; the one worse by more than 3 % was vineyard seed 3, 0.049 -> 0.060 m
-  // (still 0.97x the better of lio and gnss). Not the default because of the
+  // seed 3 0.113 -> 0.052 m; worse by more than 3 % outside field: vineyard seed 3 0.049 -> 0.060
+  // m, standard and paper_table2 seed 3 0.030 -> 0.032 m (all still within 1.05x the better of
+  // lio and gnss). Not the default because of the
   // field preset: its RTK-fixed fixes carry NLOS multipath the receiver model does not know, the
   // vertical test fires on it, and the levelling then tilts the output (rotation ATE 0.19 -> 1.0
   // deg at seed 6, 0.44 deg at seed 5, above lio's 0.25 deg).
