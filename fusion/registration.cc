@@ -56,9 +56,12 @@ double GemanMcClureWeight(double residual_sq, double kernel) {
 
 // Gathering radius of the correspondence lists: tau plus how far ICP may still move a point
 // without a new probe of the map. A point moved further is looked up in the map (the result is
-// the same). 1.5 tau was the fastest of 1.25, 1.5, 2 and 3 tau on BM_FusionScan (128 and 16 beams):
-// a smaller radius sends more points back to the map, a larger one makes every list longer.
-constexpr float kGatherRadiusOverTau = 1.5f;
+// the same). 1.25 tau: with the lists scanned by shells (voxel_map.h) a longer list costs little
+// to search but still costs its gathering. Over the first 25 s of the standard orchard (mode
+// lo, callgrind), the lists' gathering and search took 3.3 G instructions with 1.25 tau, 3.5 G
+// with 1.35 and 3.9 G with 1.5; the queries that moved out of reach and went to the map took
+// 0.02 G of them.
+constexpr float kGatherRadiusOverTau = 1.25f;
 
 // The normal equations are summed in their lower triangle (the one LDLT reads; the solve fills
 // the upper one), term by term as the dense products w J^T J and w J^T r would sum them, with

@@ -4,6 +4,7 @@
 #include "fusion/voxel_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace fusion {
@@ -223,7 +224,12 @@ void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
   anchors_.clear();
   listed_.clear();
   xyz_.clear();
+  shell_begin_.clear();
+  rank_.clear();
   begin_.assign(1, 0);
+  // Shells over the squared keep radius of Add.
+  const float keep = radius_m * (1.0f + 1e-5f);
+  shell_d2_ = keep * keep / static_cast<float>(kShells);
 }
 
 void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
@@ -231,24 +237,42 @@ void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
   // just above the radius: the exactness argument of the header needs every point within it.
   const float keep = radius_ * (1.0f + 1e-5f);
   const float keep_sq = keep * keep;
-  const std::size_t start = xyz_.size();
-  const std::size_t max_floats = start + 3 * kMaxListPoints;
+  candidates_.clear();
   bool listed = true;
-  map_->ForEachPointInBox(anchor, keep, [&](const float* p) {
+  const float inv_shell = 1.0f / shell_d2_;
+  map_->ForEachPointNear(anchor, keep, [&](const float* p) {
     const float dx = p[0] - anchor.x();
     const float dy = p[1] - anchor.y();
     const float dz = p[2] - anchor.z();
-    if (!listed || dx * dx + dy * dy + dz * dz > keep_sq) return;
-    if (xyz_.size() == max_floats) {
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (!listed || d2 > keep_sq) return;
+    if (candidates_.size() == kMaxListPoints) {
       listed = false;
       return;
     }
-    xyz_.insert(xyz_.end(), p, p + 3);
+    candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell)), p});
   });
-  if (!listed) xyz_.resize(start);
+  // Counting sort by shell (stable: each shell keeps ForEachPointInBox's order).
+  std::array<std::uint32_t, kShells + 1> start{};
+  if (listed) {
+    for (const Candidate& c : candidates_) ++start[static_cast<std::size_t>(c.shell) + 1];
+  }
+  for (int k = 0; k < kShells; ++k) start[k + 1] += start[k];
+  const std::uint32_t base = begin_.back();
+  for (int k = 1; k < kShells; ++k) shell_begin_.push_back(base + start[k]);
+  if (listed) {
+    xyz_.resize(3 * (static_cast<std::size_t>(base) + candidates_.size()));
+    rank_.resize(static_cast<std::size_t>(base) + candidates_.size());
+    std::uint32_t rank = 0;
+    for (const Candidate& c : candidates_) {
+      const std::size_t at = base + start[static_cast<std::size_t>(c.shell)]++;
+      std::copy(c.p, c.p + 3, &xyz_[3 * at]);
+      rank_[at] = static_cast<std::uint8_t>(rank++);
+    }
+  }
   anchors_.push_back(anchor);
   listed_.push_back(listed ? 1 : 0);
-  begin_.push_back(static_cast<std::uint32_t>(xyz_.size() / 3));
+  begin_.push_back(static_cast<std::uint32_t>(rank_.size()));
 }
 
 bool NearbyPoints::Nearest(const VoxelMap& map,
@@ -259,12 +283,45 @@ bool NearbyPoints::Nearest(const VoxelMap& map,
                            float* distance_sq_m2) const {
   const float reach = radius_ - max_distance_m;
   if (&map != map_ || map.generation() != generation_ || i >= anchors_.size() || listed_[i] == 0 ||
-      reach < 0.0f || (q - anchors_[i]).squaredNorm() > reach * reach) {
+      reach < 0.0f) {
     return map.Nearest(q, max_distance_m, nearest, distance_sq_m2);
   }
-  NearestOf best(q, max_distance_m);
-  for (std::uint32_t k = begin_[i]; k < begin_[i + 1]; ++k) best.Offer(&xyz_[3 * k]);
-  return best.Result(nearest, distance_sq_m2);
+  const float moved_sq = (q - anchors_[i]).squaredNorm();
+  if (moved_sq > reach * reach) return map.Nearest(q, max_distance_m, nearest, distance_sq_m2);
+  // A point farther than `bound` from the anchor is farther than the best from q. The slack, a
+  // ten-thousandth of the radius, covers the float rounding of the distances and of the shells'
+  // bounds (about 1e-7 of them): a point left out is farther by more than its rounding, so the
+  // map's search would not take it either.
+  const float moved = std::sqrt(moved_sq);
+  const float slack = 1e-4f * radius_;
+  float best_d2 = max_distance_m * max_distance_m;
+  float bound = max_distance_m + moved + slack;
+  const std::uint32_t end = begin_[i + 1];
+  std::uint32_t best = end;
+  const std::uint32_t* shells = &shell_begin_[static_cast<std::size_t>(kShells - 1) * i];
+  std::uint32_t k = begin_[i];
+  for (int s = 0; s < kShells && k < end; ++s) {
+    // Shell s lies at squared distances of at least s shell_d2_ from the anchor.
+    if (static_cast<float>(s) * shell_d2_ > bound * bound) break;
+    const std::uint32_t shell_end = s + 1 < kShells ? shells[s] : end;
+    for (; k < shell_end; ++k) {
+      const float* p = &xyz_[3 * k];
+      const float dx = p[0] - q.x();
+      const float dy = p[1] - q.y();
+      const float dz = p[2] - q.z();
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      // The map's search keeps the first of equally near points in its order: the lower rank.
+      if (d2 < best_d2 || (d2 == best_d2 && best != end && rank_[k] < rank_[best])) {
+        best_d2 = d2;
+        best = k;
+        bound = std::sqrt(d2) + moved + slack;
+      }
+    }
+  }
+  if (best == end) return false;
+  *nearest = Eigen::Vector3f(xyz_[3 * best], xyz_[3 * best + 1], xyz_[3 * best + 2]);
+  *distance_sq_m2 = best_d2;
+  return true;
 }
 
 std::size_t VoxelMap::NumPoints() const {

@@ -146,6 +146,45 @@ class VoxelMap {
     }
   }
 
+  // ForEachPointInBox without the voxels that lie wholly farther than r from q: the same points
+  // within r of q, in the same order, with fewer hash probes (a sixth fewer for the correspondence
+  // lists of lo on the standard orchard). A voxel is left out only when its gap to q exceeds r by
+  // a thousandth of a voxel, far more than the float rounding of the cell bounds.
+  template <class F>
+  void ForEachPointNear(const Eigen::Vector3f& q, float r, F&& f) const {
+    const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
+    const float reach = r * inv_voxel_ + 1e-3f;  // in voxels
+    const float reach_sq = reach * reach;
+    const Eigen::Vector3f c = q * inv_voxel_;  // q in voxels
+    const auto gap = [](int cell, float v) {   // of voxel `cell` to coordinate v, in voxels
+      const float below = static_cast<float>(cell) - v;
+      const float above = v - static_cast<float>(cell + 1);
+      return std::max(0.0f, std::max(below, above));
+    };
+    const int x0 = ToCell(q.x() - r), x1 = ToCell(q.x() + r);
+    const int y0 = ToCell(q.y() - r), y1 = ToCell(q.y() + r);
+    const int z0 = ToCell(q.z() - r), z1 = ToCell(q.z() + r);
+    for (int x = x0; x <= x1; ++x) {
+      const float gx = gap(x, c.x());
+      const float gx2 = gx * gx;
+      for (int y = y0; y <= y1; ++y) {
+        const float gy = gap(y, c.y());
+        const float gxy2 = gx2 + gy * gy;
+        if (gxy2 > reach_sq) continue;
+        for (int z = z0; z <= z1; ++z) {
+          const float gz = gap(z, c.z());
+          if (gxy2 + gz * gz > reach_sq) continue;
+          const int idx = FindVoxel(PackVoxel(x, y, z));
+          if (idx < 0) continue;
+          const std::size_t v = static_cast<std::size_t>(idx);
+          const float* block = &points_[v * stride];
+          const int n = counts_[v];
+          for (int k = 0; k < n; ++k) f(block + 3 * k);
+        }
+      }
+    }
+  }
+
   // Mean and covariance of the points of the voxel holding `p` (a map point, e.g. a Nearest
   // result); false if that voxel has fewer than `min_points`.
   bool VoxelStatistics(const Eigen::Vector3f& p,
@@ -186,14 +225,18 @@ class VoxelMap {
 // iterations, which move them by the small correction to the prior) scan a short contiguous list
 // instead of probing the voxel hash map each time. Nearest() gives exactly VoxelMap::Nearest's
 // answer: a map point within d of q lies within d + |q - a| of the anchor a, so while
-// |q - a| <= radius - d every candidate is in a's list, and the list keeps ForEachPointInBox's
-// order, which decides between equally near points. A query that has moved further goes to the
-// map, and so does every query of an anchor with more than kMaxListPoints map points near it (a
-// wide radius in a dense map), which bounds the lists' memory at 12 bytes x kMaxListPoints per
-// anchor, and every query once the map is another or has changed since the lists were gathered.
+// |q - a| <= radius - d every candidate is in a's list. A list is ordered by shells of equal
+// squared distance to its anchor (kShells of them, each in ForEachPointInBox's order), so a query
+// stops at the first shell wholly farther from the anchor than the best distance so far plus
+// |q - a| (no point of it can be nearer: the triangle inequality); between equally near points
+// each point's rank in ForEachPointInBox's order decides, as it does for the map. A query that
+// has moved further goes to the map, and so does every query of an anchor with more than
+// kMaxListPoints map points near it (a wide radius in a dense map), which bounds the lists'
+// memory at 13 bytes x kMaxListPoints per anchor, and every query once the map is another or has
+// changed since the lists were gathered.
 class NearbyPoints {
  public:
-  static constexpr std::size_t kMaxListPoints = 256;
+  static constexpr std::size_t kMaxListPoints = 256;  // ranks fit in a byte
 
   // Empties the lists (keeping their memory); anchors added next gather the points of `map`
   // (which must outlive the lists) within `radius_m` of them.
@@ -219,6 +262,23 @@ class NearbyPoints {
   std::vector<std::uint32_t> begin_;  // list of anchor i: xyz_[3 begin_[i], 3 begin_[i + 1])
   std::vector<std::uint8_t> listed_;  // 0: the anchor had too many points near it, no list
   std::vector<float> xyz_;
+  // Shell k of a list holds its points with k <= d^2 / shell_d2_ < k + 1 (d to the anchor; the
+  // last shell also those beyond). Eight shells: on a surface the nearest point of a query that
+  // moved little lies in the first one or two. Over the first 25 s of the standard orchard
+  // (callgrind), with the ball of ForEachPointNear and a radius of 1.25 tau, the lists'
+  // gathering and search took 3.3 G instructions in mode lo (4.5 G before: whole lists of 1.5 tau
+  // in box order) and 1.4 G in lio (0.9 G before): lo's lists hold about 27 points, where shells
+  // save, lio's about 2, where they cost.
+  static constexpr int kShells = 8;
+  float shell_d2_ = 0.0f;
+  std::vector<std::uint32_t> shell_begin_;  // per anchor: where shells 1 .. kShells - 1 begin
+  std::vector<std::uint8_t> rank_;  // per listed point: its place in ForEachPointInBox's order
+  // Add's candidates before they are put in shells: shell, position.
+  struct Candidate {
+    int shell;
+    const float* p;
+  };
+  std::vector<Candidate> candidates_;
 };
 
 }  // namespace fusion

@@ -195,12 +195,15 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   {
     std::ofstream csv(out_dir + "/scans.csv");
     csv << "t_start_s,total_ms,points_in,correspondences,faults,gnss_used,gnss_filter_accepted,"
-           "gnss_filter_rejected,gnss_nis,reg_sigma_min_m,reg_sigma_max_m,reg_sigma_yaw_deg\n";
+           "gnss_filter_rejected,gnss_nis,reg_sigma_min_m,reg_sigma_max_m,reg_sigma_yaw_deg,"
+           "points_registration,icp_iterations,tau_m,icp_ms\n";
     for (const auto& r : result.records) {
-      csv << fmt::format("{:.9f},{:.3f},{},{},{},{:d},{},{},{:.3f},{:.6f},{:.6f},{:.6f}\n",
-                         r.t_start_s, r.times.total_ms, r.points_in, r.correspondences, r.faults,
-                         r.gnss_used, r.gnss_filter_accepted, r.gnss_filter_rejected, r.gnss_nis,
-                         r.reg_sigma_min_m, r.reg_sigma_max_m, r.reg_sigma_yaw_deg);
+      csv << fmt::format(
+          "{:.9f},{:.3f},{},{},{},{:d},{},{},{:.3f},{:.6f},{:.6f},{:.6f},{},{},{:.4f},{:.3f}\n",
+          r.t_start_s, r.times.total_ms, r.points_in, r.correspondences, r.faults, r.gnss_used,
+          r.gnss_filter_accepted, r.gnss_filter_rejected, r.gnss_nis, r.reg_sigma_min_m,
+          r.reg_sigma_max_m, r.reg_sigma_yaw_deg, r.points_registration, r.icp_iterations, r.tau_m,
+          r.times.icp_ms);
     }
     if (!csv) throw std::runtime_error(fmt::format("{}/scans.csv: write failed", out_dir));
   }

@@ -96,6 +96,74 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   EXPECT_EQ(tie_d2, 0.125f * 0.125f);
 }
 
+// The same in a map as dense as a 128-beam orchard map (voxels full at 20 points), where the
+// lists are long and scanned by shells: every answer equals the map's, bit for bit.
+TEST(NearbyPoints, NearestEqualsTheMapsSearchInADenseMap) {
+  worlds::Rng rng(13);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 40000; ++i) {
+    pts.emplace_back(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-0.5, 0.5));
+  }
+  VoxelMap map(0.5, 20);
+  map.AddPoints(pts);
+  const float tau = 0.3f;
+  NearbyPoints near;
+  near.Reset(map, 1.25f * tau);
+  std::vector<Eigen::Vector3f> anchors;
+  for (int i = 0; i < 300; ++i) {
+    anchors.emplace_back(static_cast<float>(rng.Uniform(-3, 3)),
+                         static_cast<float>(rng.Uniform(-3, 3)),
+                         static_cast<float>(rng.Uniform(-0.5, 0.5)));
+    near.Add(anchors.back());
+  }
+  EXPECT_GT(near.listed_points(), 16u * anchors.size());  // long lists on average
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3f q =
+          anchors[i] + Eigen::Vector3f(static_cast<float>(rng.Uniform(-0.03, 0.03)),
+                                       static_cast<float>(rng.Uniform(-0.03, 0.03)),
+                                       static_cast<float>(rng.Uniform(-0.03, 0.03)));
+      Eigen::Vector3f expected, got;
+      float expected_d2 = -1.0f, got_d2 = -1.0f;
+      const bool found = map.Nearest(q, tau, &expected, &expected_d2);
+      ASSERT_EQ(near.Nearest(map, i, q, tau, &got, &got_d2), found) << "anchor " << i;
+      if (!found) continue;
+      ASSERT_EQ(got, expected) << "anchor " << i;
+      ASSERT_EQ(got_d2, expected_d2) << "anchor " << i;
+    }
+  }
+}
+
+// A long list is scanned shell by shell outwards from its anchor, so of two points equally near
+// the query the one nearer the anchor is seen first; the map's search keeps the one first in its
+// voxel order, and so must the list. Here that one lies in a farther shell: 0.175 m from the
+// anchor against 0.075 m, both exactly 0.125 m from the query; 16 more points 0.2 m above and
+// below make the list long enough for shells.
+TEST(NearbyPoints, EquallyNearPointsInDifferentShellsGoToTheMapsChoice) {
+  std::vector<Eigen::Vector3f> pts{Eigen::Vector3f(8.375f, 0.25f, 0.25f),
+                                   Eigen::Vector3f(8.625f, 0.25f, 0.25f)};
+  for (float x : {8.36f, 8.48f, 8.56f, 8.68f}) {
+    for (float y : {0.20f, 0.32f}) {
+      for (float z : {0.05f, 0.45f}) pts.emplace_back(x, y, z);
+    }
+  }
+  VoxelMap map(0.5, 20);
+  map.AddPoints(pts);
+  NearbyPoints near;
+  const float tau = 0.2f;
+  near.Reset(map, 1.5f * tau);
+  near.Add(Eigen::Vector3f(8.55f, 0.25f, 0.25f));
+  ASSERT_EQ(near.listed_points(), pts.size());
+  const Eigen::Vector3f q(8.5f, 0.25f, 0.25f);
+  Eigen::Vector3f expected, got;
+  float expected_d2 = 0.0f, got_d2 = 0.0f;
+  ASSERT_TRUE(map.Nearest(q, tau, &expected, &expected_d2));
+  ASSERT_EQ(expected, Eigen::Vector3f(8.375f, 0.25f, 0.25f));
+  ASSERT_TRUE(near.Nearest(map, 0, q, tau, &got, &got_d2));
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(got_d2, expected_d2);
+}
+
 // A wide radius in a dense map would list thousands of points per anchor: such an anchor keeps
 // no list (memory stays bounded) and its queries still get the map's answer.
 TEST(NearbyPoints, AnAnchorWithTooManyPointsNearItKeepsNoList) {
