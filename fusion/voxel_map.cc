@@ -213,7 +213,7 @@ bool VoxelMap::Nearest(const Eigen::Vector3f& q,
                        Eigen::Vector3f* nearest,
                        float* distance_sq_m2) const {
   NearestOf best(q, max_distance_m);
-  ForEachPointInBox(q, max_distance_m, [&](const float* p) { best.Offer(p); });
+  ForEachPointNear(q, max_distance_m, [&](const float* p) { best.Offer(p); });
   return best.Result(nearest, distance_sq_m2);
 }
 
@@ -252,7 +252,7 @@ void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
     }
     candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell)), p});
   });
-  // Counting sort by shell (stable: each shell keeps ForEachPointInBox's order).
+  // Counting sort by shell (stable: each shell keeps ForEachPointNear's order).
   std::array<std::uint32_t, kShells + 1> start{};
   if (listed) {
     for (const Candidate& c : candidates_) ++start[static_cast<std::size_t>(c.shell) + 1];

@@ -116,40 +116,20 @@ class VoxelMap {
   void RemoveFar(const Eigen::Vector3f& origin_world, float max_distance_m);
   void Clear();
 
-  // Nearest map point within `max_distance_m` of q: only the voxels overlapping the box
-  // q +- max_distance are probed, squared distances throughout. False if none. Of equally near
-  // points, the first in ForEachPointInBox's order.
+  // Nearest map point within `max_distance_m` of q: only the voxels ForEachPointNear visits are
+  // probed, squared distances throughout. False if none. Of equally near points, the first in
+  // ForEachPointNear's order.
   bool Nearest(const Eigen::Vector3f& q,
                float max_distance_m,
                Eigen::Vector3f* nearest,
                float* distance_sq_m2) const;
 
-  // Calls f(xyz) (a const float[3]) for every point of the voxels overlapping the box q +- r:
-  // voxels in increasing x, then y, then z cell, points in the order they joined their voxel.
-  template <class F>
-  void ForEachPointInBox(const Eigen::Vector3f& q, float r, F&& f) const {
-    const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
-    const int x0 = ToCell(q.x() - r), x1 = ToCell(q.x() + r);
-    const int y0 = ToCell(q.y() - r), y1 = ToCell(q.y() + r);
-    const int z0 = ToCell(q.z() - r), z1 = ToCell(q.z() + r);
-    for (int x = x0; x <= x1; ++x) {
-      for (int y = y0; y <= y1; ++y) {
-        for (int z = z0; z <= z1; ++z) {
-          const int idx = FindVoxel(PackVoxel(x, y, z));
-          if (idx < 0) continue;
-          const std::size_t v = static_cast<std::size_t>(idx);
-          const float* block = &points_[v * stride];
-          const int n = counts_[v];
-          for (int k = 0; k < n; ++k) f(block + 3 * k);
-        }
-      }
-    }
-  }
-
-  // ForEachPointInBox without the voxels that lie wholly farther than r from q: the same points
-  // within r of q, in the same order, with fewer hash probes (a sixth fewer for the correspondence
-  // lists of lo on the standard orchard). A voxel is left out only when its gap to q exceeds r by
-  // a thousandth of a voxel, far more than the float rounding of the cell bounds.
+  // Calls f(xyz) (a const float[3]) for every point of the voxels that overlap the box q +- r
+  // and are not wholly farther than r from q (so every point within r of q): voxels in increasing
+  // x, then y, then z cell, points in the order they joined their voxel. Leaving out the box's
+  // corner voxels saves a sixth of the hash probes of lo's correspondence lists (standard
+  // orchard). A voxel is left out only when its gap to q exceeds r by a thousandth of a voxel,
+  // far more than the float rounding of the cell bounds.
   template <class F>
   void ForEachPointNear(const Eigen::Vector3f& q, float r, F&& f) const {
     const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
@@ -226,10 +206,10 @@ class VoxelMap {
 // instead of probing the voxel hash map each time. Nearest() gives exactly VoxelMap::Nearest's
 // answer: a map point within d of q lies within d + |q - a| of the anchor a, so while
 // |q - a| <= radius - d every candidate is in a's list. A list is ordered by shells of equal
-// squared distance to its anchor (kShells of them, each in ForEachPointInBox's order), so a query
+// squared distance to its anchor (kShells of them, each in ForEachPointNear's order), so a query
 // stops at the first shell wholly farther from the anchor than the best distance so far plus
 // |q - a| (no point of it can be nearer: the triangle inequality); between equally near points
-// each point's rank in ForEachPointInBox's order decides, as it does for the map. A query that
+// each point's rank in ForEachPointNear's order decides, as it does for the map. A query that
 // has moved further goes to the map, and so does every query of an anchor with more than
 // kMaxListPoints map points near it (a wide radius in a dense map), which bounds the lists'
 // memory at 13 bytes x kMaxListPoints per anchor, and every query once the map is another or has
@@ -272,7 +252,7 @@ class NearbyPoints {
   static constexpr int kShells = 8;
   float shell_d2_ = 0.0f;
   std::vector<std::uint32_t> shell_begin_;  // per anchor: where shells 1 .. kShells - 1 begin
-  std::vector<std::uint8_t> rank_;  // per listed point: its place in ForEachPointInBox's order
+  std::vector<std::uint8_t> rank_;  // per listed point: its place in ForEachPointNear's order
   // Add's candidates before they are put in shells: shell, position.
   struct Candidate {
     int shell;
