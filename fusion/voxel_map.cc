@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <cmath>
 
 namespace fusion {
@@ -229,7 +230,9 @@ void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
   begin_.assign(1, 0);
   // Shells over the squared keep radius of Add.
   const float keep = radius_m * (1.0f + 1e-5f);
-  shell_d2_ = keep * keep / static_cast<float>(kShells);
+  // (At least the smallest normal float: a zero radius, tau 0 with fusion.range_noise_m 0, lists
+  // only points at the anchor, all in shell 0, with no 0 x infinity in Add.)
+  shell_d2_ = std::max(keep * keep / static_cast<float>(kShells), FLT_MIN);
 }
 
 void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
