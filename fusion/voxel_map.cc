@@ -179,16 +179,21 @@ bool VoxelMap::VoxelStatistics(const Eigen::Vector3f& p,
 
 namespace {
 
+// Squared distance of the point xyz p to q, the one expression every search here compares.
+inline float SquaredDistance(const float* p, const Eigen::Vector3f& q) {
+  const float dx = p[0] - q.x();
+  const float dy = p[1] - q.y();
+  const float dz = p[2] - q.z();
+  return dx * dx + dy * dy + dz * dz;
+}
+
 // The nearest of the points offered to it within a distance (the first of equally near ones).
 class NearestOf {
  public:
   NearestOf(const Eigen::Vector3f& q, float max_distance_m)
       : q_(q), best_(max_distance_m * max_distance_m) {}
   void Offer(const float* p) {
-    const float dx = p[0] - q_.x();
-    const float dy = p[1] - q_.y();
-    const float dz = p[2] - q_.z();
-    const float d2 = dx * dx + dy * dy + dz * dz;
+    const float d2 = SquaredDistance(p, q_);
     if (d2 < best_) {
       best_ = d2;
       best_p_ = p;
@@ -228,32 +233,28 @@ void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
   shell_begin_.clear();
   rank_.clear();
   begin_.assign(1, 0);
-  // Shells over the squared keep radius of Add.
-  const float keep = radius_m * (1.0f + 1e-5f);
-  // (At least the smallest normal float: a zero radius, tau 0 with fusion.range_noise_m 0, lists
-  // only points at the anchor, all in shell 0, with no 0 x infinity in Add.)
-  shell_d2_ = std::max(keep * keep / static_cast<float>(kShells), FLT_MIN);
+  // A relative slack of 1e-5 (over 1000 float roundings) keeps a point whose distance rounds
+  // just above the radius: the exactness argument of the header needs every point within it.
+  keep_ = radius_m * (1.0f + 1e-5f);
+  keep_sq_ = keep_ * keep_;
+  // Shells over the squared keep radius. (At least the smallest normal float: a zero radius, tau
+  // 0 with fusion.range_noise_m 0, lists only points at the anchor, all in shell 0, with no
+  // 0 x infinity in Add.)
+  shell_d2_ = std::max(keep_sq_ / static_cast<float>(kShells), FLT_MIN);
+  inv_shell_d2_ = 1.0f / shell_d2_;
 }
 
 void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
-  // A relative slack of 1e-5 (over 1000 float roundings) keeps a point whose distance rounds
-  // just above the radius: the exactness argument of the header needs every point within it.
-  const float keep = radius_ * (1.0f + 1e-5f);
-  const float keep_sq = keep * keep;
   candidates_.clear();
   bool listed = true;
-  const float inv_shell = 1.0f / shell_d2_;
-  map_->ForEachPointNear(anchor, keep, [&](const float* p) {
-    const float dx = p[0] - anchor.x();
-    const float dy = p[1] - anchor.y();
-    const float dz = p[2] - anchor.z();
-    const float d2 = dx * dx + dy * dy + dz * dz;
-    if (!listed || d2 > keep_sq) return;
+  map_->ForEachPointNear(anchor, keep_, [&](const float* p) {
+    const float d2 = SquaredDistance(p, anchor);
+    if (!listed || d2 > keep_sq_) return;
     if (candidates_.size() == kMaxListPoints) {
       listed = false;
       return;
     }
-    candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell)), p});
+    candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell_d2_)), p});
   });
   // Counting sort by shell (stable: each shell keeps ForEachPointNear's order).
   std::array<std::uint32_t, kShells + 1> start{};
@@ -266,11 +267,12 @@ void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
   if (listed) {
     xyz_.resize(3 * (static_cast<std::size_t>(base) + candidates_.size()));
     rank_.resize(static_cast<std::size_t>(base) + candidates_.size());
-    std::uint32_t rank = 0;
-    for (const Candidate& c : candidates_) {
+    // A candidate's index is its rank (below kMaxListPoints: a byte).
+    for (std::size_t rank = 0; rank < candidates_.size(); ++rank) {
+      const Candidate& c = candidates_[rank];
       const std::size_t at = base + start[static_cast<std::size_t>(c.shell)]++;
       std::copy(c.p, c.p + 3, &xyz_[3 * at]);
-      rank_[at] = static_cast<std::uint8_t>(rank++);
+      rank_[at] = static_cast<std::uint8_t>(rank);
     }
   }
   anchors_.push_back(anchor);
@@ -308,11 +310,7 @@ bool NearbyPoints::Nearest(const VoxelMap& map,
     if (static_cast<float>(s) * shell_d2_ > bound * bound) break;
     const std::uint32_t shell_end = s + 1 < kShells ? shells[s] : end;
     for (; k < shell_end; ++k) {
-      const float* p = &xyz_[3 * k];
-      const float dx = p[0] - q.x();
-      const float dy = p[1] - q.y();
-      const float dz = p[2] - q.z();
-      const float d2 = dx * dx + dy * dy + dz * dz;
+      const float d2 = SquaredDistance(&xyz_[3 * k], q);
       // The map's search keeps the first of equally near points in its order: the lower rank.
       if (d2 < best_d2 || (d2 == best_d2 && best != end && rank_[k] < rank_[best])) {
         best_d2 = d2;

@@ -212,8 +212,8 @@ class VoxelMap {
 // each point's rank in ForEachPointNear's order decides, as it does for the map. A query that
 // has moved further goes to the map, and so does every query of an anchor with more than
 // kMaxListPoints map points near it (a wide radius in a dense map), which bounds the lists'
-// memory at 13 bytes x kMaxListPoints per anchor, and every query once the map is another or has
-// changed since the lists were gathered.
+// memory at 13 bytes x kMaxListPoints (and 28 bytes of shell starts) per anchor, and every query
+// once the map is another or has changed since the lists were gathered.
 class NearbyPoints {
  public:
   static constexpr std::size_t kMaxListPoints = 256;  // ranks fit in a byte
@@ -238,6 +238,8 @@ class NearbyPoints {
   const VoxelMap* map_ = nullptr;
   std::uint64_t generation_ = 0;  // the map's when the lists were gathered
   float radius_ = 0.0f;
+  float keep_ = 0.0f;  // the radius with Add's rounding slack
+  float keep_sq_ = 0.0f;
   std::vector<Eigen::Vector3f> anchors_;
   std::vector<std::uint32_t> begin_;  // list of anchor i: xyz_[3 begin_[i], 3 begin_[i + 1])
   std::vector<std::uint8_t> listed_;  // 0: the anchor had too many points near it, no list
@@ -251,6 +253,7 @@ class NearbyPoints {
   // save, lio's about 2, where they cost.
   static constexpr int kShells = 8;
   float shell_d2_ = 0.0f;
+  float inv_shell_d2_ = 0.0f;
   std::vector<std::uint32_t> shell_begin_;  // per anchor: where shells 1 .. kShells - 1 begin
   std::vector<std::uint8_t> rank_;  // per listed point: its place in ForEachPointNear's order
   // Add's candidates before they are put in shells: shell, position.

@@ -10,6 +10,40 @@
 namespace fusion {
 namespace {
 
+// A point uniform in the box +- half.
+Eigen::Vector3f UniformPoint(worlds::Rng& rng, const Eigen::Vector3d& half) {
+  const double x = rng.Uniform(-half.x(), half.x());
+  const double y = rng.Uniform(-half.y(), half.y());
+  const double z = rng.Uniform(-half.z(), half.z());
+  return Eigen::Vector3d(x, y, z).cast<float>();
+}
+
+std::vector<Eigen::Vector3f> UniformPoints(worlds::Rng& rng, int n, const Eigen::Vector3d& half) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < n; ++i) pts.push_back(UniformPoint(rng, half));
+  return pts;
+}
+
+// The list of anchor i answers query q as the map's own search does, bit for bit.
+::testing::AssertionResult ListAnswersAsTheMap(const VoxelMap& map,
+                                               const NearbyPoints& near,
+                                               std::size_t i,
+                                               const Eigen::Vector3f& q,
+                                               float tau) {
+  Eigen::Vector3f expected, got;
+  float expected_d2 = -1.0f, got_d2 = -1.0f;
+  const bool found = map.Nearest(q, tau, &expected, &expected_d2);
+  if (near.Nearest(map, i, q, tau, &got, &got_d2) != found) {
+    return ::testing::AssertionFailure() << "anchor " << i << ": found " << !found;
+  }
+  if (found && (got != expected || got_d2 != expected_d2)) {
+    return ::testing::AssertionFailure()
+           << "anchor " << i << " query " << q.transpose() << ": " << got.transpose() << " ("
+           << got_d2 << ") instead of " << expected.transpose() << " (" << expected_d2 << ")";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(VoxelMap, NearestEqualsBruteForce) {
   worlds::Rng rng(5);
   std::vector<Eigen::Vector3f> pts;
@@ -46,10 +80,7 @@ TEST(VoxelMap, NearestEqualsBruteForce) {
 // search, bit for bit, also between two equally near points of different voxels.
 TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   worlds::Rng rng(11);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 3000; ++i) {
-    pts.emplace_back(rng.Uniform(-4, 4), rng.Uniform(-4, 4), rng.Uniform(-1, 1));
-  }
+  std::vector<Eigen::Vector3f> pts = UniformPoints(rng, 3000, {4, 4, 1});
   // A tie across a voxel face (voxel 0.5 m): both points 0.125 m from the query below, exactly.
   pts.emplace_back(8.375f, 0.25f, 0.25f);
   pts.emplace_back(8.625f, 0.25f, 0.25f);
@@ -58,12 +89,7 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   const float tau = 0.2f;
   NearbyPoints near;
   near.Reset(map, 1.5f * tau);
-  std::vector<Eigen::Vector3f> anchors;
-  for (int i = 0; i < 400; ++i) {
-    anchors.emplace_back(static_cast<float>(rng.Uniform(-4, 4)),
-                         static_cast<float>(rng.Uniform(-4, 4)),
-                         static_cast<float>(rng.Uniform(-1, 1)));
-  }
+  std::vector<Eigen::Vector3f> anchors = UniformPoints(rng, 400, {4, 4, 1});
   anchors.emplace_back(8.5f, 0.25f, 0.25f);
   for (const Eigen::Vector3f& a : anchors) near.Add(a);
   ASSERT_EQ(near.size(), anchors.size());
@@ -71,21 +97,11 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     // Moves of up to 0.2 m: those under 0.1 m (the lists' reach) use the lists, others the map.
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3f move =
-          i + 1 == anchors.size() && k == 0
-              ? Eigen::Vector3f::Zero()
-              : Eigen::Vector3f(static_cast<float>(rng.Uniform(-0.115, 0.115)),
-                                static_cast<float>(rng.Uniform(-0.115, 0.115)),
-                                static_cast<float>(rng.Uniform(-0.115, 0.115)));
-      const Eigen::Vector3f q = anchors[i] + move;
+      const Eigen::Vector3f move = i + 1 == anchors.size() && k == 0
+                                       ? Eigen::Vector3f::Zero()
+                                       : UniformPoint(rng, Eigen::Vector3d::Constant(0.115));
       if (move.norm() <= 0.5f * tau) ++from_lists;
-      Eigen::Vector3f expected, got;
-      float expected_d2 = -1.0f, got_d2 = -1.0f;
-      const bool found = map.Nearest(q, tau, &expected, &expected_d2);
-      ASSERT_EQ(near.Nearest(map, i, q, tau, &got, &got_d2), found) << "anchor " << i;
-      if (!found) continue;
-      ASSERT_EQ(got, expected) << "anchor " << i << " move " << move.transpose();
-      ASSERT_EQ(got_d2, expected_d2) << "anchor " << i;
+      ASSERT_TRUE(ListAnswersAsTheMap(map, near, i, anchors[i] + move, tau));
     }
   }
   EXPECT_GT(from_lists, 400);
@@ -100,36 +116,18 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
 // lists are long and scanned by shells: every answer equals the map's, bit for bit.
 TEST(NearbyPoints, NearestEqualsTheMapsSearchInADenseMap) {
   worlds::Rng rng(13);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 40000; ++i) {
-    pts.emplace_back(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-0.5, 0.5));
-  }
   VoxelMap map(0.5, 20);
-  map.AddPoints(pts);
+  map.AddPoints(UniformPoints(rng, 40000, {3, 3, 0.5}));
   const float tau = 0.3f;
   NearbyPoints near;
   near.Reset(map, 1.25f * tau);
-  std::vector<Eigen::Vector3f> anchors;
-  for (int i = 0; i < 300; ++i) {
-    anchors.emplace_back(static_cast<float>(rng.Uniform(-3, 3)),
-                         static_cast<float>(rng.Uniform(-3, 3)),
-                         static_cast<float>(rng.Uniform(-0.5, 0.5)));
-    near.Add(anchors.back());
-  }
+  const std::vector<Eigen::Vector3f> anchors = UniformPoints(rng, 300, {3, 3, 0.5});
+  for (const Eigen::Vector3f& a : anchors) near.Add(a);
   EXPECT_GT(near.listed_points(), 16u * anchors.size());  // long lists on average
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3f q =
-          anchors[i] + Eigen::Vector3f(static_cast<float>(rng.Uniform(-0.03, 0.03)),
-                                       static_cast<float>(rng.Uniform(-0.03, 0.03)),
-                                       static_cast<float>(rng.Uniform(-0.03, 0.03)));
-      Eigen::Vector3f expected, got;
-      float expected_d2 = -1.0f, got_d2 = -1.0f;
-      const bool found = map.Nearest(q, tau, &expected, &expected_d2);
-      ASSERT_EQ(near.Nearest(map, i, q, tau, &got, &got_d2), found) << "anchor " << i;
-      if (!found) continue;
-      ASSERT_EQ(got, expected) << "anchor " << i;
-      ASSERT_EQ(got_d2, expected_d2) << "anchor " << i;
+      const Eigen::Vector3f q = anchors[i] + UniformPoint(rng, Eigen::Vector3d::Constant(0.03));
+      ASSERT_TRUE(ListAnswersAsTheMap(map, near, i, q, tau));
     }
   }
 }
