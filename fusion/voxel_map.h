@@ -249,7 +249,7 @@ class NearbyPoints {
   // moved little lies in the first one or two. Over the first 25 s of the standard orchard
   // (callgrind), with the ball of ForEachPointNear and a radius of 1.25 tau, the lists'
   // gathering and search took 3.3 G instructions in mode lo (4.5 G before: whole lists of 1.5 tau
-  // in box order) and 1.4 G in lio (0.9 G before): lo's lists hold about 27 points, where shells
+  // in box order) and 1.5 G in lio (1.0 G before): lo's lists hold about 27 points, where shells
   // save, lio's about 2, where they cost.
   static constexpr int kShells = 8;
   float shell_d2_ = 0.0f;
