@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "fusion/imu.h"
@@ -124,13 +125,17 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      NearbyPoints* near,
                      NormalEquations* out) {
   NormalEquations ne;
-  if (gather) near->Reset(map, kGatherRadiusOverTau * tau);
+  if (gather) {
+    near->Reset(map, kGatherRadiusOverTau * tau);
+    std::array<Eigen::Vector3f, kBlockPoints> anchors;
+    for (std::size_t i = begin; i < end; ++i) anchors[i - begin] = R * source_world[i] + t;
+    near->AddAll(anchors.data(), end - begin);
+  }
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3f p = R * source_world[i] + t;
     Eigen::Vector3f q;
     float d2 = 0.0f;
     // Eq. (9): correspondences by voxel-hash nearest neighbour within tau.
-    if (gather) near->Add(p);
     if (!near->Nearest(map, i - begin, p, tau, &q, &d2)) continue;
     ++ne.n;
     const Eigen::Vector3d pd = p.cast<double>();

@@ -96,8 +96,27 @@ void VoxelMap::Rehash(std::size_t capacity) {
 void VoxelMap::AddPoints(const std::vector<Eigen::Vector3f>& points_world) {
   ++generation_;
   const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
-  for (const Eigen::Vector3f& p : points_world) {
-    const std::uint64_t key = PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z()));
+  const auto key_of = [this](const Eigen::Vector3f& p) {
+    return PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z()));
+  };
+  // Prefetch hints (no effect on the result): each point's probe, then its voxel, waits on
+  // memory in a map larger than the cache, so the table slot of the point kAhead places on, and
+  // the voxel of the point kAhead / 2 places on (its slot fetched by then), are loaded now.
+  constexpr std::size_t kAhead = 16;
+  const std::size_t num = points_world.size();
+  for (std::size_t i = 0; i < num; ++i) {
+    if (i + kAhead < num) {
+      __builtin_prefetch(&table_[HashVoxel(key_of(points_world[i + kAhead])) & mask_]);
+    }
+    if (i + kAhead / 2 < num) {
+      const std::int32_t near = table_[HashVoxel(key_of(points_world[i + kAhead / 2])) & mask_];
+      if (near >= 0) {
+        __builtin_prefetch(&keys_[static_cast<std::size_t>(near)]);
+        PrefetchVoxel(near);
+      }
+    }
+    const Eigen::Vector3f& p = points_world[i];
+    const std::uint64_t key = key_of(p);
     int idx = FindVoxel(key);
     if (idx < 0) {
       // Keep the load factor below 1/2 so probes stay short.
@@ -245,17 +264,45 @@ void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
 }
 
 void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
+  FindVoxels(anchor, &voxels_[0]);
+  AddFromVoxels(anchor, voxels_[0]);
+}
+
+void NearbyPoints::AddAll(const Eigen::Vector3f* anchors, std::size_t n) {
+  if (n == 0) return;
+  FindVoxels(anchors[0], &voxels_[0]);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k + 1 < n) FindVoxels(anchors[k + 1], &voxels_[(k + 1) & 1]);
+    AddFromVoxels(anchors[k], voxels_[k & 1]);
+  }
+}
+
+void NearbyPoints::FindVoxels(const Eigen::Vector3f& anchor, std::vector<int>* voxels) const {
+  voxels->clear();
+  map_->ForEachVoxelNear(anchor, keep_, [&](int v) {
+    map_->PrefetchVoxel(v);
+    voxels->push_back(v);
+  });
+}
+
+void NearbyPoints::AddFromVoxels(const Eigen::Vector3f& anchor, const std::vector<int>& voxels) {
   candidates_.clear();
   bool listed = true;
-  map_->ForEachPointNear(anchor, keep_, [&](const float* p) {
-    const float d2 = SquaredDistance(p, anchor);
-    if (!listed || d2 > keep_sq_) return;
-    if (candidates_.size() == kMaxListPoints) {
-      listed = false;
-      return;
+  for (int v : voxels) {
+    int n = 0;
+    const float* block = map_->VoxelPoints(v, &n);
+    for (int k = 0; k < n && listed; ++k) {
+      const float* p = block + 3 * k;
+      const float d2 = SquaredDistance(p, anchor);
+      if (d2 > keep_sq_) continue;
+      if (candidates_.size() == kMaxListPoints) {
+        listed = false;
+        break;
+      }
+      candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell_d2_)), p});
     }
-    candidates_.push_back({std::min(kShells - 1, static_cast<int>(d2 * inv_shell_d2_)), p});
-  });
+    if (!listed) break;
+  }
   // Counting sort by shell (stable: each shell keeps ForEachPointNear's order).
   std::array<std::uint32_t, kShells + 1> start{};
   if (listed) {

@@ -132,7 +132,15 @@ class VoxelMap {
   // far more than the float rounding of the cell bounds.
   template <class F>
   void ForEachPointNear(const Eigen::Vector3f& q, float r, F&& f) const {
-    const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
+    ForEachVoxelNear(q, r, [&](int voxel) {
+      int n = 0;
+      const float* block = VoxelPoints(voxel, &n);
+      for (int k = 0; k < n; ++k) f(block + 3 * k);
+    });
+  }
+  // The voxels of ForEachPointNear, in its order: f(index) for each (VoxelPoints reads them).
+  template <class F>
+  void ForEachVoxelNear(const Eigen::Vector3f& q, float r, F&& f) const {
     const float reach = r * inv_voxel_ + 1e-3f;  // in voxels
     const float reach_sq = reach * reach;
     const Eigen::Vector3f c = q * inv_voxel_;  // q in voxels
@@ -155,14 +163,28 @@ class VoxelMap {
           const float gz = gap(z, c.z());
           if (gxy2 + gz * gz > reach_sq) continue;
           const int idx = FindVoxel(PackVoxel(x, y, z));
-          if (idx < 0) continue;
-          const std::size_t v = static_cast<std::size_t>(idx);
-          const float* block = &points_[v * stride];
-          const int n = counts_[v];
-          for (int k = 0; k < n; ++k) f(block + 3 * k);
+          if (idx >= 0) f(idx);
         }
       }
     }
+  }
+  // Voxel `index`'s points (x, y, z each) in the order they joined it; *n of them.
+  const float* VoxelPoints(int index, int* n) const {
+    const std::size_t v = static_cast<std::size_t>(index);
+    *n = counts_[v];
+    return &points_[v * static_cast<std::size_t>(max_points_) * 3];
+  }
+  // Asks the CPU to load voxel `index`'s count and points into the cache (a hint: no effect on
+  // any result), for a caller that knows which voxels it reads next.
+  void PrefetchVoxel(int index) const {
+    const std::size_t v = static_cast<std::size_t>(index);
+    const std::size_t floats = static_cast<std::size_t>(max_points_) * 3;
+    __builtin_prefetch(&counts_[v]);
+    if (floats == 0) return;
+    const char* block = reinterpret_cast<const char*>(points_.data() + v * floats);
+    const std::size_t bytes = floats * sizeof(float);
+    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(block + b);
+    __builtin_prefetch(block + bytes - 1);  // the last line of a block that starts mid-line
   }
 
   // Mean and covariance of the points of the voxel holding `p` (a map point, e.g. a Nearest
@@ -223,6 +245,11 @@ class NearbyPoints {
   void Reset(const VoxelMap& map, float radius_m);
   // Appends an anchor and the map points within the radius of it (index: the anchors so far).
   void Add(const Eigen::Vector3f& anchor);
+  // Add(anchors[0]), ..., Add(anchors[n - 1]), the same lists, but each anchor's voxels are
+  // found and prefetched while the previous anchor's points are listed: the gathering waits on
+  // memory (a map larger than the cache, about eight voxels per anchor), and this way the loads
+  // of one anchor overlap the work of the other.
+  void AddAll(const Eigen::Vector3f* anchors, std::size_t n);
   std::size_t size() const { return anchors_.size(); }
   std::size_t listed_points() const { return xyz_.size() / 3; }
 
@@ -262,6 +289,9 @@ class NearbyPoints {
     const float* p;
   };
   std::vector<Candidate> candidates_;
+  std::vector<int> voxels_[2];  // AddAll: the voxels of the anchor being listed and of the next
+  void FindVoxels(const Eigen::Vector3f& anchor, std::vector<int>* voxels) const;
+  void AddFromVoxels(const Eigen::Vector3f& anchor, const std::vector<int>& voxels);
 };
 
 }  // namespace fusion

@@ -113,7 +113,9 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearch) {
 }
 
 // The same in a map as dense as a 128-beam orchard map (voxels full at 20 points), where the
-// lists are long and scanned by shells: every answer equals the map's, bit for bit.
+// lists are long and scanned by shells: every answer equals the map's, bit for bit. The lists
+// are gathered by AddAll (ICP's way, each anchor's voxels prefetched during the previous one),
+// in two calls, so the second continues the first's indices.
 TEST(NearbyPoints, NearestEqualsTheMapsSearchInADenseMap) {
   worlds::Rng rng(13);
   VoxelMap map(0.5, 20);
@@ -122,7 +124,13 @@ TEST(NearbyPoints, NearestEqualsTheMapsSearchInADenseMap) {
   NearbyPoints near;
   near.Reset(map, 1.25f * tau);
   const std::vector<Eigen::Vector3f> anchors = UniformPoints(rng, 300, {3, 3, 0.5});
-  for (const Eigen::Vector3f& a : anchors) near.Add(a);
+  near.AddAll(anchors.data(), 120);
+  near.AddAll(anchors.data() + 120, anchors.size() - 120);
+  ASSERT_EQ(near.size(), anchors.size());
+  NearbyPoints one_by_one;
+  one_by_one.Reset(map, 1.25f * tau);
+  for (const Eigen::Vector3f& a : anchors) one_by_one.Add(a);
+  EXPECT_EQ(near.listed_points(), one_by_one.listed_points());
   EXPECT_GT(near.listed_points(), 16u * anchors.size());  // long lists on average
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     for (int k = 0; k < 4; ++k) {
