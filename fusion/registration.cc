@@ -125,14 +125,16 @@ void AccumulateBlock(const std::vector<Eigen::Vector3f>& source_world,
                      NearbyPoints* near,
                      NormalEquations* out) {
   NormalEquations ne;
+  // The moved source points; filled only in the first iteration, which lists the map points near
+  // them all before the first query (NearbyPoints::AddAll).
+  std::array<Eigen::Vector3f, kBlockPoints> moved;
   if (gather) {
     near->Reset(map, kGatherRadiusOverTau * tau);
-    std::array<Eigen::Vector3f, kBlockPoints> anchors;
-    for (std::size_t i = begin; i < end; ++i) anchors[i - begin] = R * source_world[i] + t;
-    near->AddAll(anchors.data(), end - begin);
+    for (std::size_t i = begin; i < end; ++i) moved[i - begin] = R * source_world[i] + t;
+    near->AddAll(moved.data(), end - begin);
   }
   for (std::size_t i = begin; i < end; ++i) {
-    const Eigen::Vector3f p = R * source_world[i] + t;
+    const Eigen::Vector3f p = gather ? moved[i - begin] : R * source_world[i] + t;
     Eigen::Vector3f q;
     float d2 = 0.0f;
     // Eq. (9): correspondences by voxel-hash nearest neighbour within tau.

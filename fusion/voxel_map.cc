@@ -72,7 +72,7 @@ void VoxelMap::Clear() {
 }
 
 int VoxelMap::FindVoxel(std::uint64_t key) const {
-  std::uint64_t slot = HashVoxel(key) & mask_;
+  std::uint64_t slot = FirstSlot(key);
   while (true) {
     const std::int32_t idx = table_[slot];
     if (idx < 0) return -1;
@@ -82,7 +82,7 @@ int VoxelMap::FindVoxel(std::uint64_t key) const {
 }
 
 void VoxelMap::InsertSlot(std::uint64_t key, int index) {
-  std::uint64_t slot = HashVoxel(key) & mask_;
+  std::uint64_t slot = FirstSlot(key);
   while (table_[slot] >= 0) slot = (slot + 1) & mask_;
   table_[slot] = index;
 }
@@ -96,27 +96,32 @@ void VoxelMap::Rehash(std::size_t capacity) {
 void VoxelMap::AddPoints(const std::vector<Eigen::Vector3f>& points_world) {
   ++generation_;
   const std::size_t stride = static_cast<std::size_t>(max_points_) * 3;
-  const auto key_of = [this](const Eigen::Vector3f& p) {
-    return PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z()));
-  };
   // Prefetch hints (no effect on the result): each point's probe, then its voxel, waits on
   // memory in a map larger than the cache, so the table slot of the point kAhead places on, and
-  // the voxel of the point kAhead / 2 places on (its slot fetched by then), are loaded now.
+  // the voxel of the point kAhead / 2 places on (its slot fetched by then), are loaded now. Each
+  // key is computed once, kAhead places on, and kept in a ring until its point is added.
   constexpr std::size_t kAhead = 16;
+  std::array<std::uint64_t, kAhead> ring;
   const std::size_t num = points_world.size();
+  const auto key_of = [&](std::size_t i) {
+    const Eigen::Vector3f& p = points_world[i];
+    return PackVoxel(ToCell(p.x()), ToCell(p.y()), ToCell(p.z()));
+  };
+  for (std::size_t i = 0; i < std::min(kAhead, num); ++i) ring[i] = key_of(i);
   for (std::size_t i = 0; i < num; ++i) {
+    const std::uint64_t key = ring[i % kAhead];
     if (i + kAhead < num) {
-      __builtin_prefetch(&table_[HashVoxel(key_of(points_world[i + kAhead])) & mask_]);
+      ring[i % kAhead] = key_of(i + kAhead);
+      __builtin_prefetch(&table_[FirstSlot(ring[i % kAhead])]);
     }
     if (i + kAhead / 2 < num) {
-      const std::int32_t near = table_[HashVoxel(key_of(points_world[i + kAhead / 2])) & mask_];
+      const std::int32_t near = table_[FirstSlot(ring[(i + kAhead / 2) % kAhead])];
       if (near >= 0) {
         __builtin_prefetch(&keys_[static_cast<std::size_t>(near)]);
         PrefetchVoxel(near);
       }
     }
     const Eigen::Vector3f& p = points_world[i];
-    const std::uint64_t key = key_of(p);
     int idx = FindVoxel(key);
     if (idx < 0) {
       // Keep the load factor below 1/2 so probes stay short.
@@ -261,11 +266,6 @@ void NearbyPoints::Reset(const VoxelMap& map, float radius_m) {
   // 0 x infinity in Add.)
   shell_d2_ = std::max(keep_sq_ / static_cast<float>(kShells), FLT_MIN);
   inv_shell_d2_ = 1.0f / shell_d2_;
-}
-
-void NearbyPoints::Add(const Eigen::Vector3f& anchor) {
-  FindVoxels(anchor, &voxels_[0]);
-  AddFromVoxels(anchor, voxels_[0]);
 }
 
 void NearbyPoints::AddAll(const Eigen::Vector3f* anchors, std::size_t n) {

@@ -178,9 +178,8 @@ class VoxelMap {
   // any result), for a caller that knows which voxels it reads next.
   void PrefetchVoxel(int index) const {
     const std::size_t v = static_cast<std::size_t>(index);
-    const std::size_t floats = static_cast<std::size_t>(max_points_) * 3;
+    const std::size_t floats = static_cast<std::size_t>(max_points_) * 3;  // max_points_ >= 1
     __builtin_prefetch(&counts_[v]);
-    if (floats == 0) return;
     const char* block = reinterpret_cast<const char*>(points_.data() + v * floats);
     const std::size_t bytes = floats * sizeof(float);
     for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(block + b);
@@ -206,6 +205,7 @@ class VoxelMap {
 
  private:
   int FindVoxel(std::uint64_t key) const;
+  std::uint64_t FirstSlot(std::uint64_t key) const { return HashVoxel(key) & mask_; }
   void InsertSlot(std::uint64_t key, int index);
   void Rehash(std::size_t capacity);
   int ToCell(float x) const { return FastFloor(x * inv_voxel_); }
@@ -244,7 +244,7 @@ class NearbyPoints {
   // (which must outlive the lists) within `radius_m` of them.
   void Reset(const VoxelMap& map, float radius_m);
   // Appends an anchor and the map points within the radius of it (index: the anchors so far).
-  void Add(const Eigen::Vector3f& anchor);
+  void Add(const Eigen::Vector3f& anchor) { AddAll(&anchor, 1); }
   // Add(anchors[0]), ..., Add(anchors[n - 1]), the same lists, but each anchor's voxels are
   // found and prefetched while the previous anchor's points are listed: the gathering waits on
   // memory (a map larger than the cache, about eight voxels per anchor), and this way the loads

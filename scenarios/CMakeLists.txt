@@ -23,8 +23,8 @@ function(glio_add_scenario_test name)
     COMMAND $<TARGET_FILE:glio> run ${CMAKE_CURRENT_SOURCE_DIR}/${name}.yaml --threads 1 ${set_args}
             --out ${PROJECT_BINARY_DIR}/scenario_runs/${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(scenario_${name} PROPERTIES LABELS "scenario;${ARG_LABELS}"
-                       TIMEOUT ${ARG_TIMEOUT})
+  set(labels scenario ${ARG_LABELS})
+  set_tests_properties(scenario_${name} PROPERTIES LABELS "${labels}" TIMEOUT ${ARG_TIMEOUT})
   if(ARG_COST)
     set_tests_properties(scenario_${name} PROPERTIES COST ${ARG_COST})
   endif()
