@@ -91,12 +91,11 @@ struct GnssConfig {
   // 0.105 -> 0.128 m, seed 6 0.114 -> 0.164 m, seed 8 0.084 -> 0.063 m (the others under 0.45x of
   // min: the fixed heights carry NLOS errors, which the height now follows for a while), rotation
   // 0.15-0.24 deg (lio 0.23-0.28 deg). vlp16 and bumpy, seeds 1-5: equal within 1 mm (the scale
-  // barely moves). faults, seed 10: 0.025 -> 0.035 m (1.07x -> 1.51x of lio): after the
-  // LiDAR faults the horizontal scale reaches 50 and stays, the statistic lying between its
-  // expectation and the gate for the rest of the run (gnss_filter.cc, AdaptDrift); seeds 1-9
-  // within 1 mm of lio or below. With the levelling scaled too, every scenario over seeds 1-5
-  // stayed within 1.05x of min(lio, gnss) except field's rotation; standard and paper_table2 seed 3
-  // 0.030 -> 0.032 m (= lio).
+  // barely moves). faults, seed 10: 0.025 m with either (the scale stays 1; before the running
+  // mean's covariance took each fix's own (gnss_filter.cc, AdaptDrift) it grew to 47 after the
+  // false fix and gave 0.035 m); seeds 1-9 within 1 mm of lio or below. With the levelling scaled
+  // too, every scenario over seeds 1-5 stayed within 1.05x of min(lio, gnss) except field's
+  // rotation; standard and paper_table2 seed 3 0.030 -> 0.032 m (= lio).
   double drift_scale_max = 1000.0;
   // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
   // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the

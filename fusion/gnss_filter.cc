@@ -129,7 +129,7 @@ double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) 
     status_ = status;
     have_previous_ = false;
     mean_innovation_.setZero();
-    mean_weight_ = 0.0;
+    mean_cov_.setZero();
   } else {
     const double phi = std::exp(-dt / config_.bias_tau_s[static_cast<std::size_t>(s)]);
     x_.segment<3>(kB) *= phi;
@@ -196,19 +196,22 @@ void GnssFilter::AdaptDrift(double dt_s,
   const double tau = config_.bias_tau_s[static_cast<std::size_t>(status)];
   const double alpha = std::clamp(dt_s / (kDriftWindowBiasTaus * tau), 1e-4, 1.0);
   mean_innovation_ += alpha * (y - mean_innovation_);
-  // Of white innovations of covariance S, this mean has the covariance v S, v the sum of its
-  // squared weights (S alpha / (2 - alpha) in the steady state; after a reset or an outage, when
-  // one fix carries a large weight, nearer that fix's own S).
-  mean_weight_ = (1.0 - alpha) * (1.0 - alpha) * mean_weight_ + alpha * alpha;
-  const double w = 1.0 / mean_weight_;
+  // Of white innovations, each with its own covariance S_k, this mean has the covariance
+  // sum_k w_k^2 S_k (w_k its weights). The first fix after a gap (an outage, fixes rejected)
+  // carries the weight dt / T and the gap's drift in its S; judged by the later fixes' smaller S,
+  // as one matrix for the whole mean, that one fix's honest error read as a persistent one for a
+  // whole window (faults, seed 10: after the 2 s false fix the next fix, 4.7 cm off at weight
+  // 0.1, held the horizontal statistic above the gate for 7 s and the scale grew to 47 with no
+  // drift; glio 0.025 -> 0.035 m).
+  mean_cov_ = (1.0 - alpha) * (1.0 - alpha) * mean_cov_ + alpha * alpha * S;
   // The running mean's horizontal and vertical parts against their own marginal covariances
-  // (the blocks of S / w), each against chi^2 at 99.9 % for its degrees of freedom. Apart because
-  // their drifts have different causes: the horizontal one the along-row slip and the yaw, the
-  // vertical one the levelling of the odometry frame (a pitch error of the map turns the track up
-  // or down, 16-beam vlp16 and vineyard: lio's track climbs 0.5 m over an 80 m row).
+  // (the blocks of mean_cov_), each against chi^2 at 99.9 % for its degrees of freedom. Apart
+  // because their drifts have different causes: the horizontal one the along-row slip and the
+  // yaw, the vertical one the levelling of the odometry frame (a pitch error of the map turns the
+  // track up or down, 16-beam vlp16 and vineyard: lio's track climbs 0.5 m over an 80 m row).
   const Eigen::Vector2d mh = mean_innovation_.head<2>();
-  const double th = w * mh.dot(S.topLeftCorner<2, 2>().ldlt().solve(mh));
-  const double tv = w * mean_innovation_.z() * mean_innovation_.z() / S(2, 2);
+  const double th = mh.dot(mean_cov_.topLeftCorner<2, 2>().ldlt().solve(mh));
+  const double tv = mean_innovation_.z() * mean_innovation_.z() / mean_cov_(2, 2);
   // Grows past the gate, relaxes below the statistic's expectation (its degrees of freedom).
   const auto adapt = [&](double t, double gate, double dof, double* scale) {
     if (!std::isfinite(t)) return;

@@ -64,19 +64,19 @@
 //     exceeds 1, and relaxes back;
 //   - the running mean itself (AdaptDrift), over four correlation times of the status's bias
 //     (there the bias state cannot hide a persistent error): the innovations of a consistent
-//     filter are white, so the mean has the covariance v S, v the sum of its squared weights. A
-//     mean past the chi^2 gate (horizontal 2 DoF, vertical 1 DoF, apart) is an error the model
-//     calls impossible, slow and not explained by the bias: the odometry drifts faster than its
-//     registration covariance says (the covariance of ICP is known to be optimistic: Brossard et
-//     al., ICRA 2020). That axis's drift noise is then scaled up (x1.05 per fix, at most
-//     drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1: the horizontal scale
-//     on t_c's x and y, the vertical one on t_c's height only. The levelling and psi_c keep the
-//     registration's own covariance: a persistent vertical innovation can be the receiver's as
-//     well (NLOS multipath in a fixed solution, which the bias model does not know), and turning
-//     the attitude by it tilts every published pose (field preset, seed 6, with the levelling
-//     scaled too: rotation ATE 0.19 -> 1.0 deg; with the height alone 0.15 deg). Only accepted
-//     RTK-fixed fixes teach it: a false fix or a multipath jump is gated out first, and a float or
-//     single solution's error is neither small enough nor the model's Gauss-Markov process
+//     filter are white, so the mean has the covariance sum w_k^2 S_k (w_k its weights, S_k each
+//     fix's own innovation covariance). A mean past the chi^2 gate (horizontal 2 DoF, vertical 1
+//     DoF, apart) is an error the model calls impossible, slow and not explained by the bias: the
+//     odometry drifts faster than its registration covariance says (the covariance of ICP is known
+//     to be optimistic: Brossard et al., ICRA 2020). That axis's drift noise is then scaled up
+//     (x1.05 per fix, at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1:
+//     the horizontal scale on t_c's x and y, the vertical one on t_c's height only. The levelling
+//     and psi_c keep the registration's own covariance: a persistent vertical innovation can be the
+//     receiver's as well (NLOS multipath in a fixed solution, which the bias model does not know),
+//     and turning the attitude by it tilts every published pose (field preset, seed 6, with the
+//     levelling scaled too: rotation ATE 0.19 -> 1.0 deg; with the height alone 0.15 deg). Only
+//     accepted RTK-fixed fixes teach it: a false fix or a multipath jump is gated out first, and a
+//     float or single solution's error is neither small enough nor the model's Gauss-Markov process
 //     (ambiguities converging after a status change), so it would raise the scale with no drift at
 //     all and glio would follow it (dense_canopy, seed 1: 0.044 -> 0.108 m; false_fix: 0.012 ->
 //     0.051 m when rejected fixes counted).
@@ -281,7 +281,8 @@ class GnssFilter {
   int course_rejected_ = 0;
   Eigen::Vector2d drift_scale_ = Eigen::Vector2d::Ones();
   Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
-  double mean_weight_ = 0.0;  // sum of the squared weights of mean_innovation_'s fixes
+  // The covariance of mean_innovation_ for white innovations: sum of w_k^2 S_k over its fixes.
+  Eigen::Matrix3d mean_cov_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d alignment_prior_ = Eigen::Matrix3d::Identity();
   // Displacement test: the previous accepted fix of the same status.
   bool have_previous_ = false;

@@ -216,6 +216,29 @@ TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
   EXPECT_LT(error[1], 0.5 * error[0]);
 }
 
+// The first fix after a gap carries a large weight in the drift scales' running mean, and the
+// gap's drift in its innovation covariance: the odometry steps 4 cm sideways during a 10 s gap
+// in which its covariance grows by 3.2 cm (1-sigma), and the fixes return, exact. That is a
+// 1.3-sigma innovation, not a drift the registration failed to report, so neither scale moves.
+// (Judging the mean by the later fixes' far smaller innovation covariance took it for one and
+// grew the horizontal scale.)
+TEST(GnssFilter, AFixAfterAGapDoesNotRaiseTheDriftScale) {
+  GnssFilterConfig c;
+  c.drift_scale_max = 1e3;
+  Drive d(c);
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  const Eigen::Vector3d step(0.0, 0.04, 0.0);
+  for (int k = 0; k < 10; ++k) {
+    d.t += 1.0;
+    d.filter.AddDrift(Drift(0.01, 0.0), Eigen::Vector3d(d.t, 0.0, 0.0) + step);
+  }
+  const auto stepped = [&step](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p + step; };
+  d.Run(30.0, stepped, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.rejected, 0);
+  EXPECT_EQ(d.filter.drift_scales().x(), 1.0);
+  EXPECT_EQ(d.filter.drift_scales().y(), 1.0);
+}
+
 // A levelling error of the odometry frame: after 10 m the map is pitched by 0.4 deg (a sparse
 // 16-beam scan on bumpy ground: vlp16 and vineyard), so the track climbs 0.49 m over the next
 // 70 m, while the registration claims 0.015 deg of tilt per keyframe. The fixes' heights show the
