@@ -87,15 +87,16 @@ struct GnssConfig {
   // fusion.gnss_drift_scale_max=...`): vineyard, seeds 1-10: seed 2 0.150 -> 0.132 m (1.17x
   // -> 1.03x of min(lio, gnss)), seed 7 0.184 -> 0.174 m, seed 8 0.126 -> 0.121 m, seed 1 0.086 ->
   // 0.083 m, the other six equal; rotation at most 0.03 deg higher, at or below lio's on every
-  // seed. field: seed 1 0.098 -> 0.109 m, seed 3 0.120 -> 0.120 m (0.91x of min(lio, gnss)), seed 5
-  // 0.105 -> 0.128 m, seed 6 0.114 -> 0.164 m, seed 8 0.084 -> 0.063 m (the others under 0.45x of
-  // min: the fixed heights carry NLOS errors, which the height now follows for a while), rotation
-  // 0.15-0.24 deg (lio 0.23-0.28 deg). vlp16 and bumpy, seeds 1-5: equal within 1 mm (the scale
-  // barely moves). faults, seed 10: 0.025 m with either (the scale stays 1; before the running
-  // mean's covariance took each fix's own (gnss_filter.cc, AdaptDrift) it grew to 47 after the
-  // false fix and gave 0.035 m); seeds 1-9 within 1 mm of lio or below. With the levelling scaled
-  // too, every scenario over seeds 1-5 stayed within 1.05x of min(lio, gnss) except field's
-  // rotation; standard and paper_table2 seed 3 0.030 -> 0.032 m (= lio).
+  // seed. field, seeds 1-10, with 1000: 0.062-0.172 m, at most 0.90x of min(lio, gnss) (seed 3),
+  // rotation 0.15-0.23 deg, below lio's on every seed (lio 0.65-0.72 m, 0.22-0.28 deg); with 1
+  // (seeds 1, 3, 5, 6, 8): 0.098, 0.120, 0.105, 0.114, 0.084 m against 0.103, 0.119, 0.124, 0.152,
+  // 0.062 m with 1000 (the fixed heights carry NLOS errors, which the height follows for a while).
+  // vlp16 and bumpy, seeds 1-5: equal within 1 mm (the scale barely moves). faults, seed 10: 0.025
+  // m with either (the scale stays 1; before the running mean's covariance took each fix's own
+  // (gnss_filter.cc, AdaptDrift) it grew to 47 after the false fix and gave 0.035 m); seeds 1-9
+  // within 1 mm of lio or below. With the levelling scaled too, every scenario over seeds 1-5
+  // stayed within 1.05x of min(lio, gnss) except field's rotation; standard and paper_table2 seed 3
+  // 0.030 -> 0.032 m (= lio).
   double drift_scale_max = 1000.0;
   // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
   // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the

@@ -82,7 +82,7 @@ run:
   modes: [glio, lio, lo, gnss]
 expect:                        # test bounds ~2.5x the seed-1 result (glio 0.063 m, lio 0.030 m,
                                # lo 0.040 m), not targets: the effects are not tuned to them
-  # glio: the anchored ATE (its headline), 0.109 m / 0.191 deg at seed 1 with gnss_fusion:
+  # glio: the anchored ATE (its headline), 0.103 m / 0.190 deg at seed 1 with gnss_fusion:
   # filter (lio 0.724 m / 0.248 deg anchored; gnss 0.248 m). The LiDAR mount error conjugates the
   # registered poses: the track turns by 0.49 deg and sinks by 0.33 deg while the heading stays;
   # the GNSS filter's track rotation, estimated from straight windows of the track (the
