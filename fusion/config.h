@@ -77,27 +77,23 @@ struct GnssConfig {
   // than a wrong integer fix survives before the satellites' motion exposes it (tens of seconds,
   // an assumption: REALISM-FACTS part 2 sec. 4 found no published duration).
   double realign_s = 60.0;
-  // Largest adaptive scale of the drift noise (gnss_filter.h, AdaptDrift); 1 turns it off. The
-  // scale grows (x1.05 per fix) only while accepted RTK-fixed fixes show a mean innovation the
-  // model calls impossible; 1000 (in variance: 32x the registration's sigma, about 3 cm per
-  // keyframe against the 1 mm floor) gives room for the 7 mm per metre climb of a 16-beam
-  // odometry's tilted frame within a few keyframes. The horizontal scale is on t_c's x and y, the
-  // vertical one on t_c's height only (gnss_filter.h says why not on the levelling). Measured,
-  // 1000 against 1 (glio's anchored ATE; `glio run SCENARIO --seed N --set run.modes=glio --set
-  // fusion.gnss_drift_scale_max=...`): vineyard, seeds 1-10: seed 2 0.150 -> 0.132 m (1.17x
-  // -> 1.03x of min(lio, gnss)), seed 7 0.184 -> 0.174 m, seed 8 0.126 -> 0.121 m, seed 1 0.086 ->
-  // 0.083 m, the other six equal; rotation at most 0.03 deg higher, at or below lio's on every
-  // seed. field, seeds 1-10, with 1000: 0.062-0.172 m, at most 0.90x of min(lio, gnss) (seed 3),
-  // rotation 0.15-0.23 deg, below lio's on every seed (lio 0.65-0.72 m, 0.22-0.28 deg); with 1
-  // (seeds 1, 3, 5, 6, 8): 0.098, 0.120, 0.105, 0.114, 0.084 m against 0.103, 0.119, 0.124, 0.152,
-  // 0.062 m with 1000 (the fixed heights carry NLOS errors, which the height follows for a while).
-  // vlp16 and bumpy, seeds 1-5: equal within 1 mm (the scale barely moves). faults, seed 10: 0.025
-  // m with either (the scale stays 1; before the running mean's covariance took each fix's own
-  // (gnss_filter.cc, AdaptDrift) it grew to 47 after the false fix and gave 0.035 m); seeds 1-9
-  // within 1 mm of lio or below. With the levelling scaled too, every scenario over seeds 1-5
-  // stayed within 1.05x of min(lio, gnss) except field's rotation; standard and paper_table2 seed 3
-  // 0.030 -> 0.032 m (= lio).
+  // Largest adaptive scales of the drift noise (gnss_filter.h, AdaptDrift), horizontal (on t_c's
+  // x and y) and vertical (on t_c's height); 1 turns a scale off. A scale grows (x1.05 per fix)
+  // only while accepted RTK-fixed fixes show a mean innovation the model calls impossible; 1000
+  // (in variance: 32x the registration's sigma, about 3 cm per keyframe against the 1 mm floor)
+  // lets the horizontal drift follow an along-row slip the registration does not report
+  // (gnss_filter_test: 0.57 -> 0.26 m). Measured with the running mean judged by its own
+  // covariance (`glio run SCENARIO --seed N --set run.modes=glio`, anchored ATE).
+  // The vertical scale is off: a fixed solution's height carries multipath errors of 5 cm that
+  // hold 10-20 s, longer than its bias's 5 s, which the mean takes for the odometry's drift.
+  // Both at 1000 against the horizontal alone: standard seed 6 0.0456 m (1.31x of lio's 0.0347 m)
+  // against 0.0342 m, peach seed 6 0.0329 m (1.11x of lio's 0.0297 m) against 0.0289 m; field,
+  // seeds 1, 3, 5, 6, 8: 0.103, 0.119, 0.124, 0.152, 0.062 m against 0.098, 0.120, 0.105, 0.114,
+  // 0.084 m with both at 1. What the vertical scale is for, a 16-beam odometry's tilted frame (its
+  // track climbs 7 mm per metre: vineyard seed 2, 0.132 m with it against 0.150 m, 1.17x of GNSS
+  // alone), the levelling state takes in part (gnss_filter.h).
   double drift_scale_max = 1000.0;
+  double drift_scale_vertical_max = 1.0;
   // Prior 1-sigma, per axis, of the odometry track's rotation D against the body's attitude
   // (gnss_filter.h): a LiDAR-body calibration error turns and tilts the registered track, not the
   // heading. The straight windows of the track (the non-holonomic constraint) estimate it. 0, the
@@ -190,6 +186,7 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_adaptive_window", &c.gnss.adaptive_window, 1, 100000);
   v.Value("gnss_realign_s", &c.gnss.realign_s, 1.0, 1e5);
   v.Value("gnss_drift_scale_max", &c.gnss.drift_scale_max, 1.0, 1e6);
+  v.Value("gnss_drift_scale_vertical_max", &c.gnss.drift_scale_vertical_max, 1.0, 1e6);
   v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss.odometry_yaw_sigma_deg, 0.0, 30.0);
   v.Value("registration_drift_floor_m", &c.gnss.registration_drift_floor_m, 0.0, 10.0);
   v.Value("imu_calibration_s", &c.imu.calibration_s, 0.5, 30.0);

@@ -213,16 +213,16 @@ void GnssFilter::AdaptDrift(double dt_s,
   const double th = mh.dot(mean_cov_.topLeftCorner<2, 2>().ldlt().solve(mh));
   const double tv = mean_innovation_.z() * mean_innovation_.z() / mean_cov_(2, 2);
   // Grows past the gate, relaxes below the statistic's expectation (its degrees of freedom).
-  const auto adapt = [&](double t, double gate, double dof, double* scale) {
+  const auto adapt = [&](double t, double gate, double dof, double max, double* scale) {
     if (!std::isfinite(t)) return;
     if (t > gate) {
-      *scale = std::min(config_.drift_scale_max, 1.05 * *scale);
+      *scale = std::min(max, 1.05 * *scale);
     } else if (t < dof) {
       *scale = std::max(1.0, 0.995 * *scale);
     }
   };
-  adapt(th, config_.drift_gate_chi2_2dof, 2.0, &drift_scale_.x());
-  adapt(tv, config_.drift_gate_chi2_1dof, 1.0, &drift_scale_.y());
+  adapt(th, config_.drift_gate_chi2_2dof, 2.0, config_.drift_scale_max, &drift_scale_.x());
+  adapt(tv, config_.drift_gate_chi2_1dof, 1.0, config_.drift_scale_vertical_max, &drift_scale_.y());
 }
 
 void GnssFilter::Adapt(GnssStatus status, double nis) {

@@ -69,17 +69,17 @@
 //     DoF, apart) is an error the model calls impossible, slow and not explained by the bias: the
 //     odometry drifts faster than its registration covariance says (the covariance of ICP is known
 //     to be optimistic: Brossard et al., ICRA 2020). That axis's drift noise is then scaled up
-//     (x1.05 per fix, at most drift_scale_max) and relaxes (x0.995 per consistent fix) back to 1:
-//     the horizontal scale on t_c's x and y, the vertical one on t_c's height only. The levelling
-//     and psi_c keep the registration's own covariance: a persistent vertical innovation can be the
-//     receiver's as well (NLOS multipath in a fixed solution, which the bias model does not know),
-//     and turning the attitude by it tilts every published pose (field preset, seed 6, with the
-//     levelling scaled too: rotation ATE 0.19 -> 1.0 deg; with the height alone 0.15 deg). Only
-//     accepted RTK-fixed fixes teach it: a false fix or a multipath jump is gated out first, and a
-//     float or single solution's error is neither small enough nor the model's Gauss-Markov process
-//     (ambiguities converging after a status change), so it would raise the scale with no drift at
-//     all and glio would follow it (dense_canopy, seed 1: 0.044 -> 0.108 m; false_fix: 0.012 ->
-//     0.051 m when rejected fixes counted).
+//     (x1.05 per fix, at most drift_scale_max, drift_scale_vertical_max) and relaxes (x0.995 per
+//     consistent fix) back to 1: the horizontal scale on t_c's x and y, the vertical one on t_c's
+//     height only. The levelling and psi_c keep the registration's own covariance: a persistent
+//     vertical innovation can be the receiver's as well (NLOS multipath in a fixed solution, which
+//     the bias model does not know), and turning the attitude by it tilts every published pose
+//     (field preset, seed 6, with the levelling scaled too: rotation ATE 0.19 -> 1.0 deg; with the
+//     height alone 0.15 deg). Only accepted RTK-fixed fixes teach it: a false fix or a multipath
+//     jump is gated out first, and a float or single solution's error is neither small enough nor
+//     the model's Gauss-Markov process (ambiguities converging after a status change), so it would
+//     raise the scale with no drift at all and glio would follow it (dense_canopy, seed 1: 0.044 ->
+//     0.108 m; false_fix: 0.012 -> 0.051 m when rejected fixes counted).
 // Levelling (the roll and pitch of C, beyond the paper): W is levelled by gravity at the start,
 // but the odometry frame can tilt after it, the map and every later pose with it, when the
 // registration's roll and pitch are weak: a 16-beam scan on bumpy ground (vlp16 and vineyard,
@@ -137,6 +137,9 @@ struct GnssFilterConfig {
   // Largest adaptive scale of the drift noise (AdaptDrift); 1 turns the adaptation off. The
   // odometry's Config (fusion.gnss_drift_scale_max) sets 1000 and says why.
   double drift_scale_max = 1.0;
+  // The same for the vertical scale (on t_c's height); the odometry's Config
+  // (fusion.gnss_drift_scale_vertical_max) keeps it at 1 and says why.
+  double drift_scale_vertical_max = 1.0;
   double drift_gate_chi2_2dof = 13.82;  // chi^2(2 DoF) at 99.9 %: the horizontal mean innovation
   double drift_gate_chi2_1dof = 10.83;  // chi^2(1 DoF) at 99.9 %: the vertical one
   double adaptive_max = 100.0;          // largest inflation of the white variance

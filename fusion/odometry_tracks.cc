@@ -62,6 +62,7 @@ void Odometry::Impl::StartGnssFilter(double t_end) {
   fc.adaptive_window = config_.gnss.adaptive_window;
   fc.realign_s = config_.gnss.realign_s;
   fc.drift_scale_max = config_.gnss.drift_scale_max;
+  fc.drift_scale_vertical_max = config_.gnss.drift_scale_vertical_max;
   fc.alignment_sigma_m = alignment_.sigma_m();
   fc.alignment_sigma_rad =
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));

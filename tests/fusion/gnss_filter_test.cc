@@ -225,6 +225,7 @@ TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
 TEST(GnssFilter, AFixAfterAGapDoesNotRaiseTheDriftScale) {
   GnssFilterConfig c;
   c.drift_scale_max = 1e3;
+  c.drift_scale_vertical_max = 1e3;
   Drive d(c);
   d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
   const Eigen::Vector3d step(0.0, 0.04, 0.0);
@@ -260,6 +261,7 @@ TEST(GnssFilter, LevellingErrorOfTheOdometryIsCorrectedFromTheFixesHeights) {
   for (int adaptive = 0; adaptive < 2; ++adaptive) {
     GnssFilterConfig config;
     config.drift_scale_max = adaptive ? 1e3 : 1.0;
+    config.drift_scale_vertical_max = config.drift_scale_max;
     Drive d(config);
     d.Run(80.0, pitched, kExact, GnssStatus::kFixed, 0.02, claimed);
     const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
