@@ -134,11 +134,11 @@ struct GnssFilterConfig {
   double displacement_window_s = 1.0;
   int adaptive_window = 50;
   double realign_s = 60.0;
-  // Largest adaptive scale of the drift noise (AdaptDrift); 1 turns the adaptation off. The
-  // odometry's Config (fusion.gnss_drift_scale_max) sets 1000 and says why.
+  // Largest adaptive scales of the drift noise (AdaptDrift), horizontal (t_c's x and y) and
+  // vertical (t_c's height); 1 turns that scale off. The odometry's Config
+  // (fusion.gnss_drift_scale_max, fusion.gnss_drift_scale_vertical_max) sets 1000 and 1 and says
+  // why.
   double drift_scale_max = 1.0;
-  // The same for the vertical scale (on t_c's height); the odometry's Config
-  // (fusion.gnss_drift_scale_vertical_max) keeps it at 1 and says why.
   double drift_scale_vertical_max = 1.0;
   double drift_gate_chi2_2dof = 13.82;  // chi^2(2 DoF) at 99.9 %: the horizontal mean innovation
   double drift_gate_chi2_1dof = 10.83;  // chi^2(1 DoF) at 99.9 %: the vertical one
