@@ -69,6 +69,11 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   faults_json["gnss_track_roll_deg"] = gnss.track_roll_deg;
   faults_json["gnss_track_pitch_deg"] = gnss.track_pitch_deg;
   faults_json["gnss_restarts"] = gnss.restarts;
+  faults_json["gnss_heading_updates"] = gnss.heading_updates;
+  faults_json["gnss_heading_drifts"] = gnss.heading_drifts;
+  faults_json["gnss_heading_rejected"] = gnss.heading_rejected;
+  faults_json["gnss_gyro_restarts"] = gnss.gyro_restarts;
+  faults_json["gnss_gyro_bias_dps"] = gnss.gyro_bias_dps;
 }
 
 }  // namespace feed

@@ -110,6 +110,15 @@ struct GnssConfig {
   // stays the per-fix weight of gnss_fusion: paper; as a floor it would claim 5 cm of drift per
   // keyframe, ten times what the estimate and the lio runs show.)
   double registration_drift_floor_m = 0.001;
+  // The gyro's heading as a reference for the odometry's heading drift psi_c (gnss_filter.h,
+  // UpdateHeading; its error model is imu.gyro_*). Off by default: it rests on the static
+  // calibration's bias, and the simulator's robot is not static during its standstill (it turns
+  // at up to 90 deg/h on uneven ground, ten times the MTi-630's bias stability, which the
+  // calibration takes for bias). Measured with it on (`--set fusion.gnss_gyro_heading=true`,
+  // glio alone, anchored ATE): vineyard seed 5 0.080 -> 0.057 m (GNSS alone 0.034 m); faults
+  // seeds 1-10 0.76-1.00x of lio on eight, against 0.80-1.01x off, but seed 4 1.00x -> 1.51x (the
+  // robot turned at 79 deg/h while calibrating) and seed 10 1.07x -> 1.13x.
+  bool gyro_heading = false;
 };
 
 // IMU (sec. 2.1 (2)); keys fusion.imu_* and fusion.gravity_mps2.
@@ -120,6 +129,13 @@ struct ImuConfig {
   // vehicle can have (tyre-ground friction mu g, mu < 1; odometry_imu.cc, IMU plausibility).
   double max_horizontal_accel_mps2 = 9.81;
   double gravity_mps2 = 9.80665;  // DLIO
+  // The gyro's error model for the heading reference (fusion.gnss_gyro_heading), z axis.
+  // Defaults: Xsens MTi-630 data sheet, noise density 0.007 deg/s/sqrt(Hz) and in-run bias
+  // stability 8 deg/h; its scale-factor error is not in the excerpts found (REALISM-FACTS part 2
+  // sec. 6), so 1000 ppm, the MTi-1 class gyro non-linearity (0.1 %FS), as an assumption.
+  double gyro_noise_density_dps_rthz = 0.007;
+  double gyro_bias_instability_dph = 8.0;
+  double gyro_scale_error_ppm = 1000.0;
 };
 
 // Preprocessing (sec. 2.1 (1)), subsampling (KISS-ICP: map at 0.5 v, registration 1.5 v), the
@@ -189,10 +205,14 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_drift_scale_vertical_max", &c.gnss.drift_scale_vertical_max, 1.0, 1e6);
   v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss.odometry_yaw_sigma_deg, 0.0, 30.0);
   v.Value("registration_drift_floor_m", &c.gnss.registration_drift_floor_m, 0.0, 10.0);
+  v.Flag("gnss_gyro_heading", &c.gnss.gyro_heading);
   v.Value("imu_calibration_s", &c.imu.calibration_s, 0.5, 30.0);
   v.Value("imu_max_gap_s", &c.imu.max_gap_s, 0.001, 10.0);
   v.Value("imu_max_horizontal_accel_mps2", &c.imu.max_horizontal_accel_mps2, 0.1, 1000.0);
   v.Value("gravity_mps2", &c.imu.gravity_mps2, 9.7, 9.9);
+  v.Value("imu_gyro_noise_density_dps_rthz", &c.imu.gyro_noise_density_dps_rthz, 0.0, 10.0);
+  v.Value("imu_gyro_bias_instability_dph", &c.imu.gyro_bias_instability_dph, 0.0, 36000.0);
+  v.Value("imu_gyro_scale_error_ppm", &c.imu.gyro_scale_error_ppm, 0.0, 1e5);
   v.Value("accel_bias_max_mps2", &c.observer.accel_bias_max_mps2, 0.0, 50.0);
   v.Value("gyro_bias_max_radps", &c.observer.gyro_bias_max_radps, 0.0, 10.0);
   v.Value("self_box_m", &c.map.self_box_m, 0.0, 5.0);

@@ -22,6 +22,9 @@ constexpr int kL = 11;
 constexpr int kPsiE = 12;
 constexpr int kTilt = 13;   // (roll, pitch) of the track
 constexpr int kLevel = 15;  // (roll, pitch) of C: the odometry frame's levelling error
+constexpr int kEg = 17;     // the gyro heading's error, its residual bias and scale error
+constexpr int kBg = 18;
+constexpr int kSg = 19;
 
 Eigen::Matrix3d Yaw(double psi) {
   return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
@@ -114,6 +117,8 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
   // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
   P_(idx, idx) += Q;
+  heading_span_.drift_var += Q(5, 5);
+  heading_pending_span_.drift_var += Q(5, 5);
 }
 
 double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
@@ -303,6 +308,142 @@ GnssDecision GnssFilter::Update(double t_s,
   prev_p_odom_ = p_odom;
   prev_white_var_ = white.diagonal().maxCoeff();
   return GnssDecision::kAccepted;
+}
+
+void GnssFilter::StartGyro(double dt_s,
+                           double dyaw_rad,
+                           double drift_yaw_var,
+                           const Eigen::Vector3d& p_odom) {
+  if (!initialized_ || !config_.gyro_heading) return;
+  // At the calibration's end the gyro's heading is W's (error 0); its bias is the calibration's
+  // residual and its scale error the data sheet's, both constant over the run but for the bias
+  // walk. dt_s and dyaw_rad are the whole integration so far, one step (exact: e_g is linear in
+  // a constant b_g and s_g).
+  P_.middleRows<3>(kEg).setZero();
+  P_.middleCols<3>(kEg).setZero();
+  x_.segment<3>(kEg).setZero();
+  P_(kBg, kBg) = config_.gyro_bias_sigma_radps * config_.gyro_bias_sigma_radps;
+  P_(kSg, kSg) = config_.gyro_scale_sigma * config_.gyro_scale_sigma;
+  have_heading_ = false;
+  heading_pending_ = false;
+  PropagateGyro(dt_s, dyaw_rad);
+  // The odometry's heading has drifted before the filter started (Initialize sets psi_c to 0
+  // exactly, the fixes alone cannot see that drift apart from T_W_G's yaw); the gyro can.
+  Eigen::Matrix<double, 6, 6> drift = Eigen::Matrix<double, 6, 6>::Zero();
+  drift(5, 5) = std::max(0.0, drift_yaw_var);
+  AddDrift(drift, p_odom);
+}
+
+void GnssFilter::PropagateGyro(double dt_s, double dyaw_rad) {
+  if (!initialized_ || !config_.gyro_heading || !(dt_s >= 0.0) || !std::isfinite(dyaw_rad)) return;
+  // e_g' = e_g + dt b_g + dyaw s_g: P' = F P F^T with F = I + dt e_Eg b_Bg^T + dyaw e_Eg e_Sg^T.
+  Vec f = Vec::Zero();
+  f(kBg) = dt_s;
+  f(kSg) = dyaw_rad;
+  x_(kEg) += f.dot(x_);
+  const Vec Pf = P_ * f;
+  P_.row(kEg) += Pf.transpose();
+  P_.col(kEg) += Pf;
+  P_(kEg, kEg) += f.dot(Pf);
+  // The angle random walk (white rate noise N: N^2 dt of heading) and the bias walk K^2 dt.
+  P_(kEg, kEg) +=
+      config_.gyro_noise_density_radps_rthz * config_.gyro_noise_density_radps_rthz * dt_s;
+  for (HeadingSpan* span : {&heading_span_, &heading_pending_span_}) {
+    span->dt_s += dt_s;
+    span->dyaw_rad += dyaw_rad;
+  }
+  P_(kBg, kBg) += config_.gyro_bias_walk_radps2_rthz * config_.gyro_bias_walk_radps2_rthz * dt_s;
+}
+
+bool GnssFilter::UpdateHeading(double z_rad, double r) {
+  if (!initialized_ || !config_.gyro_heading || !std::isfinite(z_rad) || !(r >= 0.0)) return false;
+  Vec h = Vec::Zero();
+  h(kPsiC) = 1.0;
+  h(kEg) = 1.0;
+  const double two_pi = 2.0 * glio::units::kPi;
+  const double y = std::remainder(z_rad - h.dot(x_), two_pi);
+  const double s = h.dot(P_ * h) + r;
+  if (!(s > 0.0)) return false;
+  // The test is on z's change since the last comparison used: the gyro's error over that span
+  // (its estimated bias and scale error taken off) is a few hundredths of a degree, where its
+  // whole error since the calibration can reach tenths, so a heading drift of the odometry the
+  // size of what its registration claims shows here and not in y (vineyard, seed 5: lio's
+  // heading turned 0.2 deg in 1.5 s against the gyro's 0.01 deg while its covariance said 0.02
+  // deg). The first comparison (and the first after a restart) has only y and S.
+  // Past the gate the gyro, whose error the model bounds, and the odometry disagree by more
+  // than either admits. It can be a fault of the sweep (a mis-stamped one: faults, seed 6, a
+  // LiDAR clock 0.15 s behind in a turn read as a 1.9 deg heading error), so it is held out
+  // until the next comparison: if that one agrees with it, the change persisted, the odometry's
+  // heading drifted by it and its registration covariance did not admit it, so psi_c's variance
+  // grows by the excess (covariance matching, Mohamed & Schwarz 1999) and the update follows the
+  // gyro; if not, it was a fault and this one is tested on its own.
+  if (heading_pending_) {
+    heading_pending_ = false;
+    const HeadingChange since = ChangeSince(heading_pending_z_, heading_pending_span_, r, z_rad);
+    if (since.d * since.d <= config_.course_gate_chi2 * since.v) {
+      P_(kPsiC, kPsiC) += heading_pending_excess_;
+      ++heading_drifts_;
+      return UseHeading(h, y, r, z_rad);
+    }
+  }
+  const HeadingChange change =
+      have_heading_ ? ChangeSince(heading_z_, heading_span_, r, z_rad) : HeadingChange{y, s};
+  const double d = change.d;
+  const double v = change.v;
+  if (!(v > 0.0)) return false;
+  if (d * d > config_.course_gate_chi2 * v) {
+    heading_pending_ = true;
+    heading_pending_z_ = z_rad;
+    heading_pending_excess_ = d * d - v;
+    heading_pending_span_ = HeadingSpan{};
+    heading_pending_span_.r = r;
+    ++heading_rejected_;
+    return false;
+  }
+  return UseHeading(h, y, r, z_rad);
+}
+
+GnssFilter::HeadingChange GnssFilter::ChangeSince(double z0,
+                                                  const HeadingSpan& span,
+                                                  double r,
+                                                  double z) const {
+  // z's change against the gyro's estimated drift over the span; its variance: the drift psi_c
+  // took in the span, the gyro's error over it (bias and scale error as now known, the angle
+  // and bias random walks), both comparisons' white noise.
+  const double dt = span.dt_s;
+  const double dyaw = span.dyaw_rad;
+  const double n2 = config_.gyro_noise_density_radps_rthz * config_.gyro_noise_density_radps_rthz;
+  const double k2 = config_.gyro_bias_walk_radps2_rthz * config_.gyro_bias_walk_radps2_rthz;
+  HeadingChange c;
+  c.d = std::remainder(z - z0, 2.0 * glio::units::kPi) - (x_(kBg) * dt + x_(kSg) * dyaw);
+  c.v = span.drift_var + P_(kBg, kBg) * dt * dt + P_(kSg, kSg) * dyaw * dyaw +
+        2.0 * P_(kBg, kSg) * dt * dyaw + n2 * dt + k2 * dt * dt * dt / 3.0 + r + span.r;
+  return c;
+}
+
+bool GnssFilter::UseHeading(const Vec& h, double y, double r, double z_rad) {
+  const double s2 = h.dot(P_ * h) + r;
+  Correct<1>(P_ * h / s2, h.transpose(), Eigen::Matrix<double, 1, 1>(r),
+             Eigen::Matrix<double, 1, 1>(y));
+  have_heading_ = true;
+  heading_z_ = z_rad;
+  heading_span_ = HeadingSpan{};
+  heading_span_.r = r;
+  ++heading_updates_;
+  return true;
+}
+
+double GnssFilter::RestartGyro() {
+  if (!initialized_ || !config_.gyro_heading) return 0.0;
+  // The new reference is the published heading psi_O + psi_c: e_g = psi_c's estimate minus the
+  // true correction, so its row is minus psi_c's (e_g + psi_c known exactly).
+  x_(kEg) = 0.0;
+  have_heading_ = false;
+  heading_pending_ = false;
+  P_.row(kEg) = -P_.row(kPsiC);
+  P_.col(kEg) = -P_.col(kPsiC);
+  P_(kEg, kEg) = P_(kPsiC, kPsiC);
+  return x_(kPsiC);
 }
 
 bool GnssFilter::ScalarUpdate(const Vec& h, double y, double r) {

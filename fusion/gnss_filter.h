@@ -88,6 +88,22 @@
 // roll and pitch covariance at each keyframe (not by the adaptive scale: see above), and the
 // fixes' heights correct it; the output turns by it, positions and attitude. It differs from the
 // track's tilt above, which tilts the track and not the attitude.
+// Gyro heading (UpdateHeading, GnssFilterConfig::gyro_heading, off by default): the fixes see
+// the track's whole rotation psi_g + psi_c + psi_e and cannot tell a heading drift of the
+// odometry (psi_c) from T_W_G's yaw (psi_g); their split follows the priors, and the
+// registration's yaw covariance can be optimistic by ten times (vineyard, seed 5: lio's heading
+// missed a real 0.2 deg turn over 1.5 s as the filter started while claiming 0.02 deg, psi_g took
+// the turn, and glio's track stayed turned by 0.1 deg, 2.3x the error of GNSS alone). The gyro
+// alone (fusion/gyro_heading.h) sees the turn: its heading minus the odometry's is psi_c + e_g,
+// e_g the gyro's heading error, which the filter carries with its residual bias b_g and scale
+// error s_g (e_g' = e_g + b_g dt + s_g dyaw, the angle and bias random walks as process noise).
+// It is compared at each keyframe, where a registration's heading error becomes the map's and so
+// psi_c's drift. Its change since the last comparison is gated (the gyro's error over a few
+// seconds is small where its whole error since the calibration is not): a change past the gate
+// that the next comparison confirms grows psi_c's drift variance by the excess; one it does not
+// is a fault of that sweep (a mis-stamped sweep in a turn) and is dropped. An IMU gap restarts
+// the reference at the published heading (RestartGyro). It rests on the static calibration's
+// bias; see config.h for why it is off.
 #pragma once
 
 #include <Eigen/Core>
@@ -143,6 +159,15 @@ struct GnssFilterConfig {
   double drift_gate_chi2_2dof = 13.82;  // chi^2(2 DoF) at 99.9 %: the horizontal mean innovation
   double drift_gate_chi2_1dof = 10.83;  // chi^2(1 DoF) at 99.9 %: the vertical one
   double adaptive_max = 100.0;          // largest inflation of the white variance
+  // The gyro's heading as a reference for psi_c (UpdateHeading): false leaves psi_c to the fixes
+  // alone. The gyro's error model, z axis: angle random walk (white rate noise), the residual
+  // bias after the static calibration and its in-run random walk, and the scale-factor error
+  // (a fraction); the odometry's Config (imu.gyro_*) sets them from a data sheet.
+  bool gyro_heading = false;
+  double gyro_noise_density_radps_rthz = 0.0;
+  double gyro_bias_sigma_radps = 0.0;
+  double gyro_bias_walk_radps2_rthz = 0.0;
+  double gyro_scale_sigma = 0.0;
 };
 
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
@@ -185,7 +210,9 @@ class CourseWindow {
 
 class GnssFilter {
  public:
-  static constexpr int kN = 17;  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2)
+  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2), and the gyro heading's error, bias
+  // and scale error (e_g, b_g, s_g).
+  static constexpr int kN = 20;
   using Vec = Eigen::Matrix<double, kN, 1>;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
@@ -214,6 +241,25 @@ class GnssFilter {
   // climb = -(sin h roll - cos h pitch) of the track + n (h the heading). Each passes its own
   // chi^2 gate; true if the crab did.
   bool UpdateCourse(const CourseSample& sample);
+  // The gyro heading reference (GnssFilterConfig::gyro_heading). StartGyro, right after
+  // Initialize: the gyro has integrated `dt_s` and turned `dyaw_rad` since the static calibration
+  // (where its heading error is 0) and the odometry's heading has drifted by `drift_yaw_var`
+  // (rad^2, its registrations' yaw variance over the keyframes so far) about `p_odom`.
+  void StartGyro(double dt_s, double dyaw_rad, double drift_yaw_var, const Eigen::Vector3d& p_odom);
+  // The gyro heading's error over `dt_s` in which it turned `dyaw_rad`: e_g += b_g dt + s_g dyaw,
+  // the angle random walk and the bias walk.
+  void PropagateGyro(double dt_s, double dyaw_rad);
+  // z = the gyro's heading minus the odometry's (rad) = psi_c + e_g + n, var(n) = r (the
+  // registration's yaw variance). Its change since the last z used is chi^2-gated against the
+  // drift psi_c took and the gyro's error over the span: past the gate it is held out (counted
+  // in heading_rejected()); if the next z agrees with it, it was a heading drift of the odometry
+  // that its registration covariance did not admit, and psi_c's variance grows by the excess
+  // before that update (heading_drifts()). Returns whether z was used.
+  bool UpdateHeading(double z_rad, double r);
+  // A gap in the gyro's integration: its heading restarts at the published one (e_g = -the
+  // error of psi_c), its bias and scale error kept. Returns the reference's new heading offset
+  // to add to the odometry's heading: psi_c.
+  double RestartGyro();
 
   // C: odometry frame -> W (without psi_e): R_c = Rx(level roll) Ry(level pitch) Rz(psi_c), t_c.
   Eigen::Isometry3d Correction() const;
@@ -237,6 +283,12 @@ class GnssFilter {
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
   int realignments() const { return realignments_; }
+  int heading_updates() const { return heading_updates_; }
+  int heading_drifts() const { return heading_drifts_; }
+  int heading_rejected() const { return heading_rejected_; }
+  // The gyro's residual z bias (rad/s) and scale error as estimated.
+  double gyro_bias_radps() const { return x_(18); }
+  double gyro_scale() const { return x_(19); }
   // The adaptive scales of the horizontal and the vertical drift (AdaptDrift); the larger.
   const Eigen::Vector2d& drift_scales() const { return drift_scale_; }
   double drift_scale() const { return drift_scale_.maxCoeff(); }
@@ -282,6 +334,31 @@ class GnssFilter {
   int realignments_ = 0;
   int course_updates_ = 0;
   int course_rejected_ = 0;
+  int heading_updates_ = 0;
+  int heading_drifts_ = 0;
+  int heading_rejected_ = 0;
+  // Heading comparisons (UpdateHeading): the last one used, and one past the gate held out
+  // until the next (its z and excess variance), each with what happened since: psi_c's drift,
+  // the gyro's time and turn, and that comparison's white variance.
+  struct HeadingSpan {
+    double drift_var = 0.0;
+    double dt_s = 0.0;
+    double dyaw_rad = 0.0;
+    double r = 0.0;
+  };
+  struct HeadingChange {
+    double d = 0.0;  // z's change less the gyro's estimated drift
+    double v = 0.0;  // its variance
+  };
+  HeadingChange ChangeSince(double z0, const HeadingSpan& span, double r, double z) const;
+  bool UseHeading(const Vec& h, double y, double r, double z_rad);
+  bool have_heading_ = false;
+  double heading_z_ = 0.0;
+  HeadingSpan heading_span_;
+  bool heading_pending_ = false;
+  double heading_pending_z_ = 0.0;
+  double heading_pending_excess_ = 0.0;
+  HeadingSpan heading_pending_span_;
   Eigen::Vector2d drift_scale_ = Eigen::Vector2d::Ones();
   Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
   // The covariance of mean_innovation_ for white innovations: sum of w_k^2 S_k over its fixes.

@@ -149,6 +149,11 @@ struct GnssCounters {
   double latency_s = 0.0;         // gnss_filter.h: the estimated fix latency (last)
   int course_updates = 0;         // gnss_filter.h: straight windows fused (track yaw vs heading)
   int course_rejected = 0;        // gnss_filter.h: straight windows its chi^2 gate dropped
+  int heading_updates = 0;        // gnss_filter.h: gyro heading updates of psi_c
+  int heading_drifts = 0;         // gnss_filter.h: of them, past the gate (psi_c's drift grown)
+  int heading_rejected = 0;       // gnss_filter.h: gyro headings held out by the gate
+  int gyro_restarts = 0;          // gnss_filter.h: gyro heading restarts after an IMU gap
+  double gyro_bias_dps = 0.0;     // gnss_filter.h: the gyro's residual z bias (last), deg/s
   double track_yaw_deg = 0.0;     // gnss_filter.h: the estimated track yaw psi_e (last)
   double track_roll_deg = 0.0;    // gnss_filter.h: the estimated track roll and pitch (last)
   double track_pitch_deg = 0.0;

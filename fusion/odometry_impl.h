@@ -11,6 +11,7 @@
 
 #include "fusion/gnss.h"
 #include "fusion/ground.h"
+#include "fusion/gyro_heading.h"
 #include "fusion/imu.h"
 #include "fusion/observer.h"
 #include "fusion/odometry.h"
@@ -117,7 +118,12 @@ struct Odometry::Impl {
                         const Eigen::Vector3d& sensor_odom,
                         ScanRecord* rec);
   // gnss_fusion: filter: the GNSS filter started from the tracks' first T_W_G.
-  void StartGnssFilter(double t_end);
+  void StartGnssFilter(double t_end, const Eigen::Vector3d& sensor_odom);
+  // The gyro heading reference of the filter (gnss_filter.h, UpdateHeading) at the sweep end.
+  void UpdateGyroHeading(double t_end,
+                         bool drifted,
+                         bool faulty,
+                         const Eigen::Matrix3d& R_odom_body);
   // reg_cov_ from a registration covariance about the sensor, floored; the record's registration
   // sigmas (if given).
   void StoreRegistrationCovariance(const Eigen::Matrix<double, 6, 6>& cov, ScanRecord* rec);
@@ -227,6 +233,17 @@ struct Odometry::Impl {
   bool scan_gnss_jump_ = false;
   bool scan_imu_gap_ = false;
   bool scan_out_of_order_ = false;
+  // The gyro-only heading (fusion/gyro_heading.h) from the calibration's end; a gap in its
+  // integration (an IMU gap) restarts the filter's reference. Its offset turns the integrated
+  // heading into the reference (0 until a restart); the yaw drift the keyframes' registrations
+  // claimed before the filter started seeds psi_c's variance.
+  GyroHeading gyro_;
+  double gyro_start_s_ = 0.0;
+  double gyro_t_s_ = 0.0;  // the filter's gyro states are at this time
+  double gyro_yaw_ = 0.0;  // the integrated heading then
+  double gyro_offset_ = 0.0;
+  bool gyro_break_ = false;
+  double pre_filter_yaw_var_ = 0.0;
 
   // Registration and maps.
   VoxelMap map_;

@@ -19,6 +19,7 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
   if (last_imu_t_s_ > -1e299 && s.t_s - last_imu_t_s_ > config_.imu.max_gap_s) {
     ++faults_.imu_gaps;
     scan_imu_gap_ = true;
+    gyro_break_ = true;
   }
   last_imu_t_s_ = s.t_s;
   if (!initialized_) {
@@ -29,6 +30,7 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     return;
   }
   imu_buffer_.push_back(s);
+  gyro_.Add(s.t_s, extrinsics_.T_body_imu.linear() * s.gyro_radps - calibration_.gyro_bias_radps);
   PropagateLive(s);
   if (pending_scan_ && s.t_s >= pending_end_s_) {
     PointCloud c = std::move(*pending_scan_);
@@ -49,6 +51,9 @@ void Odometry::Impl::FinishCalibration(double t_s) {
   initialized_ = true;
   live_ = observer_.nav;
   live_has_prev_ = false;
+  gyro_.Start(t_s, calibration_.q_world_body);
+  gyro_start_s_ = t_s;
+  gyro_break_ = false;
 }
 
 void Odometry::Impl::PropagateLive(const ImuSample& s) {

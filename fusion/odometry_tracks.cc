@@ -50,7 +50,7 @@ bool Odometry::Impl::DeadReckonAntenna(const AcceptedFix& f,
   return true;
 }
 
-void Odometry::Impl::StartGnssFilter(double t_end) {
+void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor_odom) {
   // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
   // over the track length (a lateral error sigma at each end of the baseline).
   GnssFilterConfig fc;
@@ -67,9 +67,54 @@ void Odometry::Impl::StartGnssFilter(double t_end) {
   fc.alignment_sigma_rad =
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
   fc.odometry_yaw_sigma_rad = config_.gnss.odometry_yaw_sigma_deg * glio::units::kPi / 180.0;
+  // The gyro's z axis (imu.gyro_*). Its bias after the static calibration is the mean of
+  // calibration_s of white rate noise, N / sqrt(T), plus the in-run instability B it can wander
+  // by. The in-run drift as a random walk whose Allan deviation K sqrt(tau / 3) reaches B at
+  // tau = 100 s (an assumption: the flicker floor of an industrial MEMS gyro lies at 10^2-10^3 s
+  // of averaging, e.g. the MTi-630 data sheet's Allan curve; the walk overstates the drift beyond).
+  constexpr double kBiasInstabilityTauS = 100.0;
+  const double n = config_.imu.gyro_noise_density_dps_rthz * glio::units::kDegToRad;
+  const double b = config_.imu.gyro_bias_instability_dph * glio::units::kDegToRad / 3600.0;
+  fc.gyro_heading = config_.gnss.gyro_heading && UsesImu();
+  fc.gyro_noise_density_radps_rthz = n;
+  fc.gyro_bias_sigma_radps = std::sqrt(n * n / config_.imu.calibration_s + b * b);
+  fc.gyro_bias_walk_radps2_rthz = b * std::sqrt(3.0 / kBiasInstabilityTauS);
+  fc.gyro_scale_sigma = config_.imu.gyro_scale_error_ppm * 1e-6;
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
   filter_T_world_enu0_ = alignment_.T_world_enu();
+  if (!fc.gyro_heading || !gyro_.started()) return;
+  gyro_t_s_ = t_end;
+  gyro_yaw_ = gyro_.YawAt(t_end);
+  filter_.StartGyro(t_end - gyro_start_s_, gyro_yaw_, pre_filter_yaw_var_, sensor_odom);
+}
+
+void Odometry::Impl::UpdateGyroHeading(double t_end,
+                                       bool drifted,
+                                       bool faulty,
+                                       const Eigen::Matrix3d& R_ob) {
+  if (!filter_.config().gyro_heading || !gyro_.started()) return;
+  const double yaw = gyro_.YawAt(t_end);
+  filter_.PropagateGyro(std::max(0.0, t_end - gyro_t_s_), yaw - gyro_yaw_);
+  gyro_t_s_ = t_end;
+  gyro_yaw_ = yaw;
+  const double odom_yaw = std::atan2(R_ob(1, 0), R_ob(0, 0));
+  if (gyro_break_) {
+    // An IMU gap: the integration lost the turn over it. The reference restarts at the
+    // published heading (its offset), the bias and scale error kept.
+    gyro_offset_ = odom_yaw + filter_.RestartGyro() - yaw;
+    gyro_break_ = false;
+    ++gnss_counts_.gyro_restarts;
+  }
+  // At a keyframe, whose registration's heading error becomes the map's and so psi_c's drift
+  // (AddDrift): the gyro's heading against the odometry's, with the registration's yaw variance
+  // as the odometry's white heading noise.
+  // A sweep with a fault (a gap, an out-of-order message, an implausible IMU) is not compared.
+  if (drifted && !faulty) filter_.UpdateHeading(yaw + gyro_offset_ - odom_yaw, reg_cov_(5, 5));
+  gnss_counts_.heading_updates = filter_.heading_updates();
+  gnss_counts_.heading_rejected = filter_.heading_rejected();
+  gnss_counts_.heading_drifts = filter_.heading_drifts();
+  gnss_counts_.gyro_bias_dps = filter_.gyro_bias_radps() * glio::units::kRadToDeg;
 }
 
 void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
@@ -79,8 +124,12 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
                                       const Eigen::Vector3d& sensor_odom,
                                       ScanRecord* rec) {
   if (!filter_.initialized()) {
+    if (drifted) pre_filter_yaw_var_ += reg_cov_(5, 5);
     AddAlignmentPairs(correction, t_prev, t_end);
-    if (alignment_.has_yaw()) StartGnssFilter(t_end);
+    if (alignment_.has_yaw()) {
+      StartGnssFilter(t_end, sensor_odom);
+      UpdateGyroHeading(t_end, true, rec->faults != 0, observer_.nav.T_world_body().linear());
+    }
     return;
   }
   const Eigen::Vector3d lever = extrinsics_.T_body_antenna.translation();
@@ -126,6 +175,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   if (drifted) {
     filter_.AddDrift(reg_cov_, sensor_odom);
   }
+  UpdateGyroHeading(t_end, drifted, rec->faults != 0, T_ob.linear());
 }
 
 std::optional<Eigen::Vector3d> Odometry::Impl::GnssOnlyPosition(double t_prev, double t_end) const {

@@ -401,6 +401,104 @@ TEST(GnssFilter, AHeadingErrorIsCorrectedAsHeadingNotAsTrackYaw) {
   EXPECT_LT(std::abs(d.filter.track_yaw_rad()), 0.05 * kDegToRad);
 }
 
+// The gyro heading reference of an MTi-630 class gyro (config.h's imu.gyro_* defaults).
+GnssFilterConfig GyroConfig() {
+  GnssFilterConfig c;
+  c.gyro_heading = true;
+  c.gyro_noise_density_radps_rthz = 0.007 * kDegToRad;
+  c.gyro_bias_sigma_radps = 0.0046 * kDegToRad;
+  c.gyro_bias_walk_radps2_rthz = 8.0 / 3600.0 * kDegToRad * std::sqrt(0.03);
+  c.gyro_scale_sigma = 1e-3;
+  return c;
+}
+
+// A straight drive along x at 1 m/s from the filter's start, fixes every 0.1 s, a keyframe every
+// 5 m whose registration claims 0.02 deg of yaw drift. At 10 m the odometry's heading and track
+// turn by 0.2 deg about that point (a registration that missed a real turn: vineyard, seed 5),
+// ten times what it claimed. `gyro`: the exact gyro heading is compared at each keyframe.
+// Returns psi_c at 60 m.
+double OptimisticHeadingDrift(bool gyro, GnssFilter* f) {
+  const double err = 0.2 * kDegToRad;
+  const Eigen::Vector3d c0(10.0, 0.0, 0.0);
+  f->Initialize(0.0);
+  f->StartGyro(5.0, 0.0, 0.0, Eigen::Vector3d::Zero());
+  for (double t = 0.0; t < 60.0 - 1e-9; t += 0.1) {
+    const Eigen::Vector3d truth(t, 0.0, 0.0);
+    const bool turned = t > 10.0 - 1e-9;
+    const Eigen::Vector3d odom =
+        turned ? c0 + Eigen::AngleAxisd(err, Eigen::Vector3d::UnitZ()) * (truth - c0) : truth;
+    f->Update(t, truth, odom, Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02, kRegCov);
+    f->PropagateGyro(0.1, 0.0);
+    if (std::fmod(t + 1e-6, 5.0) < 0.1) {
+      const DriftCov drift = Drift(0.001, 0.02 * kDegToRad);
+      f->AddDrift(drift, odom);
+      // The gyro's heading is the truth's (0), the odometry's is err once turned.
+      if (gyro) f->UpdateHeading(0.0 - (turned ? err : 0.0), drift(5, 5));
+    }
+  }
+  return f->x()(7);
+}
+
+TEST(GnssFilter, GyroHeadingTakesAHeadingDriftTheFixesCannotTellFromTheAlignment) {
+  // The fixes see the track turned by psi_g + psi_c alike. Without the gyro the claimed 0.02 deg
+  // holds psi_c and T_W_G's yaw takes the turn.
+  GnssFilter without(GyroConfig());
+  const double psi_c_fixes = OptimisticHeadingDrift(false, &without);
+  EXPECT_LT(std::abs(psi_c_fixes), 0.04 * kDegToRad);
+  EXPECT_GT(std::abs(without.x()(3)), 0.14 * kDegToRad);
+  // With it, the change of the gyro's heading against the odometry's says the heading turned:
+  // held out at 10 m, confirmed at 15 m, psi_c takes it and T_W_G's yaw error halves. (Not all
+  // of it: over the next 45 s the fixes pull part of it into the gyro's own error, which its
+  // 0.0046 deg/s bias prior allows at about 1 sigma.)
+  GnssFilter with(GyroConfig());
+  const double psi_c = OptimisticHeadingDrift(true, &with);
+  EXPECT_EQ(with.heading_rejected(), 1);
+  EXPECT_EQ(with.heading_drifts(), 1);
+  EXPECT_LT(psi_c, -0.06 * kDegToRad);
+  EXPECT_LT(std::abs(with.x()(3)), 0.1 * kDegToRad);
+}
+
+TEST(GnssFilter, GyroHeadingHoldsOutAChangeUntilTheNextConfirmsIt) {
+  GnssFilter f(GyroConfig());
+  f.Initialize(0.0);
+  f.StartGyro(5.0, 0.0, 1e-8, Eigen::Vector3d::Zero());
+  const double r = std::pow(0.02 * kDegToRad, 2);
+  // One heading 1 deg off (a mis-stamped sweep in a turn), then a consistent one: both leave
+  // psi_c where it was.
+  EXPECT_FALSE(f.UpdateHeading(1.0 * kDegToRad, r));
+  EXPECT_EQ(f.x()(7), 0.0);
+  EXPECT_TRUE(f.UpdateHeading(0.0, r));
+  EXPECT_NEAR(f.x()(7), 0.0, 1e-9);
+  // One off, then one off the other way: held out both times.
+  EXPECT_FALSE(f.UpdateHeading(1.0 * kDegToRad, r));
+  EXPECT_FALSE(f.UpdateHeading(-1.0 * kDegToRad, r));
+  // The next agrees with the last: the heading drifted. psi_c's drift grows by the excess and
+  // the update follows the gyro.
+  EXPECT_TRUE(f.UpdateHeading(-1.0 * kDegToRad, r));
+  EXPECT_EQ(f.heading_drifts(), 1);
+  EXPECT_EQ(f.heading_rejected(), 3);
+  EXPECT_NEAR(f.x()(7), -1.0 * kDegToRad, 0.1 * kDegToRad);
+}
+
+TEST(GnssFilter, AGyroRestartCarriesNoHeading) {
+  GnssFilter f(GyroConfig());
+  f.Initialize(0.0);
+  f.StartGyro(5.0, 0.0, std::pow(0.5 * kDegToRad, 2), Eigen::Vector3d::Zero());
+  const double var_before = f.P()(7, 7);
+  // After a gap the reference is the published heading: comparing it right away says nothing
+  // of psi_c, whatever the gyro's own noise.
+  const double offset = f.RestartGyro();
+  EXPECT_EQ(offset, f.x()(7));
+  EXPECT_TRUE(f.UpdateHeading(offset, std::pow(0.01 * kDegToRad, 2)));
+  EXPECT_NEAR(f.P()(7, 7), var_before, 1e-6 * var_before);
+  // Before the restart the same comparison pins psi_c to the gyro's few hundredths of a degree.
+  GnssFilter g(GyroConfig());
+  g.Initialize(0.0);
+  g.StartGyro(5.0, 0.0, std::pow(0.5 * kDegToRad, 2), Eigen::Vector3d::Zero());
+  EXPECT_TRUE(g.UpdateHeading(0.0, std::pow(0.01 * kDegToRad, 2)));
+  EXPECT_LT(std::sqrt(g.P()(7, 7)), 0.05 * kDegToRad);
+}
+
 // A straight level drive along x with a keyframe every 5 m and the straight windows fed to the
 // filter; `odom` maps the true body position to the odometry's, `gnss` to the fix.
 template <class Odom, class Gnss>
