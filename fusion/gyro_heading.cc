@@ -37,7 +37,8 @@ void GyroHeading::Add(double t_s, const Eigen::Vector3d& omega_body_radps) {
   // heading by rate x dt / 2 in a turn (0.05 deg at 20 deg/s and 200 Hz).
   const Eigen::Vector3d dtheta = 0.5 * (omega_ + omega_body_radps) * dt;
   const double angle = dtheta.norm();
-  if (angle > 0.0) q_ = (q_ * Eigen::Quaterniond(Eigen::AngleAxisd(angle, dtheta / angle))).normalized();
+  if (angle > 0.0)
+    q_ = (q_ * Eigen::Quaterniond(Eigen::AngleAxisd(angle, dtheta / angle))).normalized();
   yaw_ += std::remainder(GyroFrameHeading(q_) - before, 2.0 * glio::units::kPi);
   t_s_ = t_s;
   omega_ = omega_body_radps;

@@ -30,8 +30,8 @@ class GyroHeading {
   double t_s_ = 0.0;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();
-  double yaw_ = 0.0;      // unwrapped
-  double yaw_rate_ = 0.0;  // of the held rate, about W's z
+  double yaw_ = 0.0;                     // unwrapped
+  double yaw_rate_ = 0.0;                // of the held rate, about W's z
   std::deque<Eigen::Vector2d> history_;  // (t, unwrapped yaw), the last kHistoryS
 };
 

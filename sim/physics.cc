@@ -1,9 +1,11 @@
 // Builds the MuJoCo model from memory and steps it, reading back truth and IMU sensor values.
 #include "sim/physics.h"
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
+#include "common/units.h"
 #include "sim/mjcf.h"
 
 namespace sim {
@@ -77,9 +79,63 @@ Eigen::Vector3d BodyAngularRate(const mjData* d) {
   return Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
 }
 
-PhysicsSnapshot StepPhysics(const PhysicsModel& physics, const double wheel_radps[4], mjData* d) {
+namespace {
+
+double BrakeHeading(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+// The brake's generalised forces on the free joint (qfrc_applied: world-axes force, body-axes
+// torque), or none when it is off.
+void ApplyParkingBrake(const PhysicsModel& physics, mjData* d, ParkingBrake* brake, bool on) {
+  if (!on) {
+    if (brake->engaged) {
+      for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = 0.0;
+      brake->engaged = false;
+    }
+    return;
+  }
+  const mjModel* m = physics.model.get();
+  const Eigen::Isometry3d T = BodyPose(d);
+  if (!brake->engaged) {
+    brake->engaged = true;
+    brake->xy = T.translation().head<2>();
+    brake->yaw_rad = BrakeHeading(T.linear());
+    brake->mass_kg = m->body_subtreemass[physics.base_body];
+    // The yaw inertia of the whole robot about its vertical: the free joint's rotational block
+    // of the joint-space inertia (qM, filled by the last mj_forward), turned into W's axes.
+    std::vector<mjtNum> M(static_cast<std::size_t>(m->nv) * m->nv);
+    mj_fullM(m, M.data(), d->qM);
+    Eigen::Matrix3d I;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) I(r, c) = M[static_cast<std::size_t>(3 + r) * m->nv + 3 + c];
+    brake->yaw_inertia_kgm2 = (T.linear() * I * T.linear().transpose())(2, 2);
+  }
+  constexpr double kOmega = 2.0 * glio::units::kPi * 5.0;  // 5 Hz
+  const Eigen::Vector2d v(d->qvel[0], d->qvel[1]);
+  const Eigen::Vector2d f =
+      brake->mass_kg *
+      (kOmega * kOmega * (brake->xy - T.translation().head<2>()) - 2.0 * kOmega * v);
+  const double yaw_rate = (T.linear() * BodyAngularRate(d)).z();
+  const double yaw_error =
+      std::remainder(brake->yaw_rad - BrakeHeading(T.linear()), 2.0 * glio::units::kPi);
+  const double tz =
+      brake->yaw_inertia_kgm2 * (kOmega * kOmega * yaw_error - 2.0 * kOmega * yaw_rate);
+  const Eigen::Vector3d torque_body = T.linear().transpose() * Eigen::Vector3d(0.0, 0.0, tz);
+  d->qfrc_applied[0] = f.x();
+  d->qfrc_applied[1] = f.y();
+  d->qfrc_applied[2] = 0.0;
+  for (int i = 0; i < 3; ++i) d->qfrc_applied[3 + i] = torque_body[i];
+}
+
+}  // namespace
+
+PhysicsSnapshot StepPhysics(const PhysicsModel& physics,
+                            const double wheel_radps[4],
+                            mjData* d,
+                            ParkingBrake* brake,
+                            bool brake_on) {
   const mjModel* m = physics.model.get();
   for (int i = 0; i < 4; ++i) d->ctrl[physics.actuator[i]] = wheel_radps[i];
+  if (brake != nullptr) ApplyParkingBrake(physics, d, brake, brake_on);
   PhysicsSnapshot s;
   s.t_s = d->time;
   s.T_world_body = BodyPose(d);

@@ -54,9 +54,30 @@ struct PhysicsSnapshot {
   Eigen::Vector3d gyro_imu_radps = Eigen::Vector3d::Zero();        // IMU frame
 };
 
+// The parking brake of the standstill. A braked vehicle on soil does not move: the tyres'
+// static friction (traction coefficients 0.5-1 on soil and grass, ASABE D497) holds it on any
+// slope of an orchard floor (under 10 %, tan < 0.1). MuJoCo's soft contacts and the wheels'
+// velocity servos do not: left to them, the standing robot crept at 0.2-2.8 mm/s and turned at
+// up to 90 deg/h (ten times an MTi-630's in-run bias stability, 8 deg/h), which the core's static
+// IMU calibration took for gyro bias. Modelled as that friction: a stiff critically damped
+// spring (5 Hz, of the robot's mass and yaw inertia) holds the chassis' horizontal position and
+// yaw where the brake engaged; its steady lean under a 10 % slope is about 1 mm.
+struct ParkingBrake {
+  bool engaged = false;
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  double mass_kg = 0.0;
+  double yaw_inertia_kgm2 = 0.0;
+};
+
 // Sets the four wheel speed commands (rad/s, order of PhysicsModel::actuator), advances one
-// timestep and returns the state at the step's start time.
-PhysicsSnapshot StepPhysics(const PhysicsModel& physics, const double wheel_radps[4], mjData* d);
+// timestep and returns the state at the step's start time. `brake` (may be null): on while
+// `brake_on`, engaging at the pose of its first step.
+PhysicsSnapshot StepPhysics(const PhysicsModel& physics,
+                            const double wheel_radps[4],
+                            mjData* d,
+                            ParkingBrake* brake = nullptr,
+                            bool brake_on = false);
 
 // Current body pose and body-frame angular rate of mjData (from qpos/qvel, no forward call).
 Eigen::Isometry3d BodyPose(const mjData* d);

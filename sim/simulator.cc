@@ -52,7 +52,8 @@ void SimulateUntil(const SimModel& model, SimState* s, double t_s) {
     const double yaw_rate = (T.linear() * BodyAngularRate(d)).z();
     const WheelCommand cmd =
         StepController(robot, model.world().route, d->time, dt, T, yaw_rate, &s->controller);
-    s->history.push_back(StepPhysics(model.physics(), cmd.radps, d));
+    s->history.push_back(
+        StepPhysics(model.physics(), cmd.radps, d, &s->brake, d->time < robot.standstill_s));
   }
 }
 

@@ -168,7 +168,8 @@ struct SimState {
   std::deque<std::pair<Message, Message>> delayed_gnss;
   // Moving trees (setup.tree_tilt_rad set): this run's own scene, re-posed per sweep and epoch.
   std::unique_ptr<EmbreeScene> moving_scene;
-  WindState wind;  // tree sway (SimModel::wind())
+  WindState wind;      // tree sway (SimModel::wind())
+  ParkingBrake brake;  // on during robot.standstill_s (sim/physics.h)
 };
 
 // Random stream ids derived from the seed (worlds::Rng::Derive): one per sensor.

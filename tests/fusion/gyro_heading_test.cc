@@ -54,8 +54,8 @@ TEST(GyroHeading, IgnoresSamplesOutOfOrderOrNotFinite) {
   g.Add(0.01, w);
   g.Add(0.02, w);
   const double before = g.YawAt(0.02);
-  g.Add(0.015, Eigen::Vector3d(0.0, 0.0, 100.0));                    // out of order
-  g.Add(0.03, Eigen::Vector3d(0.0, 0.0, std::nan("")));              // not finite
+  g.Add(0.015, Eigen::Vector3d(0.0, 0.0, 100.0));        // out of order
+  g.Add(0.03, Eigen::Vector3d(0.0, 0.0, std::nan("")));  // not finite
   EXPECT_DOUBLE_EQ(g.YawAt(0.02), before);
   g.Add(0.03, w);
   EXPECT_NEAR(g.YawAt(0.03), 0.1 * 0.02 + 0.05 * 0.01, 1e-12);  // the first interval from 0 rad/s

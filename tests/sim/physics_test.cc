@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "common/units.h"
 #include "fusion/extrinsics.h"
@@ -156,25 +156,54 @@ TEST(PhysicsTest, WrittenMjcfLoadsFromDiskLikeInMemory) {
   std::remove((std::string(GLIO_BINARY_DIR) + "/physics_test_world_terrain.bin").c_str());
 }
 
-TEST(PhysicsTest, StandsStillDuringStandstill) {
+// Over the standstill (0.5 to 2.9 s) with the parking brake on or off: the chassis' horizontal
+// travel (m) and its heading change (rad).
+std::pair<double, double> Standstill(bool braked) {
   const worlds::World world = SmallWorldAt(1.0);
   RobotConfig robot;
   robot.standstill_s = 3.0;
   const fusion::Extrinsics extrinsics;
   std::string error;
   PhysicsModel physics = BuildPhysicsModel(world, robot, extrinsics, &error);
-  ASSERT_TRUE(physics.model) << error;
+  EXPECT_TRUE(physics.model) << error;
+  if (!physics.model) return {1.0, 1.0};
   MjDataPtr d = MakePhysicsData(physics);
+  // Settled onto the terrain first, as the simulator does before its streams start.
+  const double zero[4] = {0.0, 0.0, 0.0, 0.0};
+  while (d->time < 1.0) StepPhysics(physics, zero, d.get());
+  d->time = 0.0;
   ControllerState ctl;
+  ParkingBrake brake;
+  const auto heading = [&] {
+    const Eigen::Matrix3d R = BodyPose(d.get()).linear();
+    return std::atan2(R(1, 0), R(0, 0));
+  };
   Eigen::Vector3d p0 = BodyPose(d.get()).translation();
+  double h0 = heading();
   while (d->time < 2.9) {
-    if (std::abs(d->time - 0.5) < 1e-6) p0 = BodyPose(d.get()).translation();
+    if (std::abs(d->time - 0.5) < 1e-6) {
+      p0 = BodyPose(d.get()).translation();
+      h0 = heading();
+    }
     const WheelCommand cmd =
         StepController(robot, world.route, d->time, 0.002, BodyPose(d.get()), 0.0, &ctl);
     for (double w : cmd.radps) EXPECT_EQ(w, 0.0);
-    StepPhysics(physics, cmd.radps, d.get());
+    StepPhysics(physics, cmd.radps, d.get(), &brake, braked && d->time < robot.standstill_s);
   }
-  EXPECT_LT((BodyPose(d.get()).translation() - p0).head<2>().norm(), 0.01);
+  return {(BodyPose(d.get()).translation() - p0).head<2>().norm(), std::abs(heading() - h0)};
+}
+
+TEST(PhysicsTest, StandsStillDuringStandstill) {
+  // The parking brake holds the robot: it turns by less than an MTi-630's in-run bias stability
+  // (8 deg/h) over the 2.4 s, so the core's static calibration sees the gyro's bias, not motion.
+  const auto [travel, turn] = Standstill(true);
+  EXPECT_LT(travel, 1e-4);
+  EXPECT_LT(turn, 8.0 / 3600.0 * 2.4 * glio::units::kDegToRad);
+  // Without it the soft contacts and the velocity servos let it creep on this uneven ground
+  // (here 78 deg/h), ten times more and more.
+  const auto [travel_free, turn_free] = Standstill(false);
+  EXPECT_GT(turn_free, 10.0 * turn);
+  EXPECT_GT(travel_free, 10.0 * travel);
 }
 
 }  // namespace
