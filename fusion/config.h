@@ -111,13 +111,15 @@ struct GnssConfig {
   // keyframe, ten times what the estimate and the lio runs show.)
   double registration_drift_floor_m = 0.001;
   // The gyro's heading as a reference for the odometry's heading drift psi_c (gnss_filter.h,
-  // UpdateHeading; its error model is imu.gyro_*). Off by default: it rests on the static
-  // calibration's bias, and the simulator's robot is not static during its standstill (it turns
-  // at up to 90 deg/h on uneven ground, ten times the MTi-630's bias stability, which the
-  // calibration takes for bias). Measured with it on (`--set fusion.gnss_gyro_heading=true`,
-  // glio alone, anchored ATE): vineyard seed 5 0.080 -> 0.057 m (GNSS alone 0.034 m); faults
-  // seeds 1-10 0.76-1.00x of lio on eight, against 0.80-1.01x off, but seed 4 1.00x -> 1.51x (the
-  // robot turned at 79 deg/h while calibrating) and seed 10 1.07x -> 1.13x.
+  // UpdateHeading; its error model is imu.gyro_*). It rests on a still robot during the static
+  // calibration (the simulator's robot stands braked). Off by default: it helps where the
+  // registration's heading is weak and costs a little where it is strong. Measured with the
+  // brake (`glio sweep S --seeds 10` with it off, `glio run S --seed N --set run.modes=[glio]
+  // --set fusion.gnss_gyro_heading=true`, anchored ATE against min(lio, gnss)): vineyard, misses
+  // (> 1.05x) 7 -> 6 of 10, seed 10 1.28x -> 0.75x, seed 2 2.19x -> 1.55x; faults 0 -> 0, every
+  // seed as good or better (seed 8 0.94x -> 0.67x), rotation above lio's 4 -> 2 seeds; standard
+  // seed 9 1.01x -> 1.15x (0.004 deg of the gyro's own error in a heading the 128-beam
+  // registration holds to 0.03 deg); bumpy seed 1 0.0126 -> 0.0144 m (lio 0.0127 m).
   bool gyro_heading = false;
 };
 

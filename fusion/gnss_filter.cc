@@ -117,8 +117,6 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
   // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
   P_(idx, idx) += Q;
-  heading_span_.drift_var += Q(5, 5);
-  heading_pending_span_.drift_var += Q(5, 5);
 }
 
 double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
@@ -348,10 +346,7 @@ void GnssFilter::PropagateGyro(double dt_s, double dyaw_rad) {
   // The angle random walk (white rate noise N: N^2 dt of heading) and the bias walk K^2 dt.
   P_(kEg, kEg) +=
       config_.gyro_noise_density_radps_rthz * config_.gyro_noise_density_radps_rthz * dt_s;
-  for (HeadingSpan* span : {&heading_span_, &heading_pending_span_}) {
-    span->dt_s += dt_s;
-    span->dyaw_rad += dyaw_rad;
-  }
+
   P_(kBg, kBg) += config_.gyro_bias_walk_radps2_rthz * config_.gyro_bias_walk_radps2_rthz * dt_s;
 }
 
@@ -360,16 +355,19 @@ bool GnssFilter::UpdateHeading(double z_rad, double r) {
   Vec h = Vec::Zero();
   h(kPsiC) = 1.0;
   h(kEg) = 1.0;
-  const double two_pi = 2.0 * glio::units::kPi;
-  const double y = std::remainder(z_rad - h.dot(x_), two_pi);
-  const double s = h.dot(P_ * h) + r;
+  const double y = std::remainder(z_rad - h.dot(x_), 2.0 * glio::units::kPi);
+  const double hph = h.dot(P_ * h);
+  const double s = hph + r;
   if (!(s > 0.0)) return false;
-  // The test is on z's change since the last comparison used: the gyro's error over that span
-  // (its estimated bias and scale error taken off) is a few hundredths of a degree, where its
-  // whole error since the calibration can reach tenths, so a heading drift of the odometry the
-  // size of what its registration claims shows here and not in y (vineyard, seed 5: lio's
-  // heading turned 0.2 deg in 1.5 s against the gyro's 0.01 deg while its covariance said 0.02
-  // deg). The first comparison (and the first after a restart) has only y and S.
+  // The test is on the innovation's change since the last comparison used: over that span the
+  // model's error grows by what psi_c drifted and the gyro erred (a few hundredths of a degree
+  // over a few seconds), where the whole innovation carries the gyro's error since the
+  // calibration (tenths), so a heading drift of the odometry the size of what its registration
+  // claims shows here and not in y alone (vineyard, seed 5: lio's heading turned 0.2 deg in
+  // 1.5 s against the gyro's 0.01 deg while its covariance said 0.02 deg). Its variance: the
+  // growth of h P h since (the drift and the gyro's process noise, less what other updates
+  // learnt) and both comparisons' white noise. The first comparison (and the first after a
+  // restart) has y and S.
   // Past the gate the gyro, whose error the model bounds, and the odometry disagree by more
   // than either admits. It can be a fault of the sweep (a mis-stamped one: faults, seed 6, a
   // LiDAR clock 0.15 s behind in a turn read as a 1.9 deg heading error), so it is held out
@@ -377,58 +375,37 @@ bool GnssFilter::UpdateHeading(double z_rad, double r) {
   // heading drifted by it and its registration covariance did not admit it, so psi_c's variance
   // grows by the excess (covariance matching, Mohamed & Schwarz 1999) and the update follows the
   // gyro; if not, it was a fault and this one is tested on its own.
+  const auto change = [&](const HeadingMark& since) {
+    return HeadingChange{y - since.y, std::max(0.0, hph - since.hph) + r + since.r};
+  };
   if (heading_pending_) {
     heading_pending_ = false;
-    const HeadingChange since = ChangeSince(heading_pending_z_, heading_pending_span_, r, z_rad);
-    if (since.d * since.d <= config_.course_gate_chi2 * since.v) {
+    const HeadingChange c = change(heading_pending_mark_);
+    if (c.d * c.d <= config_.course_gate_chi2 * c.v) {
       P_(kPsiC, kPsiC) += heading_pending_excess_;
       ++heading_drifts_;
-      return UseHeading(h, y, r, z_rad);
+      return UseHeading(h, y, r);
     }
   }
-  const HeadingChange change =
-      have_heading_ ? ChangeSince(heading_z_, heading_span_, r, z_rad) : HeadingChange{y, s};
-  const double d = change.d;
-  const double v = change.v;
-  if (!(v > 0.0)) return false;
-  if (d * d > config_.course_gate_chi2 * v) {
+  const HeadingChange c = have_heading_ ? change(heading_used_mark_) : HeadingChange{y, s};
+  if (c.d * c.d > config_.course_gate_chi2 * c.v) {
     heading_pending_ = true;
-    heading_pending_z_ = z_rad;
-    heading_pending_excess_ = d * d - v;
-    heading_pending_span_ = HeadingSpan{};
-    heading_pending_span_.r = r;
+    heading_pending_mark_ = HeadingMark{y, hph, r};
+    heading_pending_excess_ = c.d * c.d - c.v;
     ++heading_rejected_;
     return false;
   }
-  return UseHeading(h, y, r, z_rad);
+  return UseHeading(h, y, r);
 }
 
-GnssFilter::HeadingChange GnssFilter::ChangeSince(double z0,
-                                                  const HeadingSpan& span,
-                                                  double r,
-                                                  double z) const {
-  // z's change against the gyro's estimated drift over the span; its variance: the drift psi_c
-  // took in the span, the gyro's error over it (bias and scale error as now known, the angle
-  // and bias random walks), both comparisons' white noise.
-  const double dt = span.dt_s;
-  const double dyaw = span.dyaw_rad;
-  const double n2 = config_.gyro_noise_density_radps_rthz * config_.gyro_noise_density_radps_rthz;
-  const double k2 = config_.gyro_bias_walk_radps2_rthz * config_.gyro_bias_walk_radps2_rthz;
-  HeadingChange c;
-  c.d = std::remainder(z - z0, 2.0 * glio::units::kPi) - (x_(kBg) * dt + x_(kSg) * dyaw);
-  c.v = span.drift_var + P_(kBg, kBg) * dt * dt + P_(kSg, kSg) * dyaw * dyaw +
-        2.0 * P_(kBg, kSg) * dt * dyaw + n2 * dt + k2 * dt * dt * dt / 3.0 + r + span.r;
-  return c;
-}
-
-bool GnssFilter::UseHeading(const Vec& h, double y, double r, double z_rad) {
-  const double s2 = h.dot(P_ * h) + r;
-  Correct<1>(P_ * h / s2, h.transpose(), Eigen::Matrix<double, 1, 1>(r),
+bool GnssFilter::UseHeading(const Vec& h, double y, double r) {
+  const double hph = h.dot(P_ * h);
+  const double s = hph + r;
+  Correct<1>(P_ * h / s, h.transpose(), Eigen::Matrix<double, 1, 1>(r),
              Eigen::Matrix<double, 1, 1>(y));
+  // The next comparison's reference: the residual left, y r / s, and h P h after, hph r / s.
   have_heading_ = true;
-  heading_z_ = z_rad;
-  heading_span_ = HeadingSpan{};
-  heading_span_.r = r;
+  heading_used_mark_ = HeadingMark{y * r / s, hph * r / s, r};
   ++heading_updates_;
   return true;
 }

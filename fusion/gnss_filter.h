@@ -102,8 +102,8 @@
 // seconds is small where its whole error since the calibration is not): a change past the gate
 // that the next comparison confirms grows psi_c's drift variance by the excess; one it does not
 // is a fault of that sweep (a mis-stamped sweep in a turn) and is dropped. An IMU gap restarts
-// the reference at the published heading (RestartGyro). It rests on the static calibration's
-// bias; see config.h for why it is off.
+// the reference at the published heading (RestartGyro); the odometry skips sweeps in a turn. It
+// rests on the static calibration's bias; config.h says where it helps and why it is off.
 #pragma once
 
 #include <Eigen/Core>
@@ -250,11 +250,11 @@ class GnssFilter {
   // the angle random walk and the bias walk.
   void PropagateGyro(double dt_s, double dyaw_rad);
   // z = the gyro's heading minus the odometry's (rad) = psi_c + e_g + n, var(n) = r (the
-  // registration's yaw variance). Its change since the last z used is chi^2-gated against the
-  // drift psi_c took and the gyro's error over the span: past the gate it is held out (counted
-  // in heading_rejected()); if the next z agrees with it, it was a heading drift of the odometry
-  // that its registration covariance did not admit, and psi_c's variance grows by the excess
-  // before that update (heading_drifts()). Returns whether z was used.
+  // registration's yaw variance). The innovation's change since the last z used is chi^2-gated
+  // against what psi_c's drift and the gyro's error can have added: past the gate it is held out
+  // (counted in heading_rejected()); if the next z agrees with it, it was a heading drift of the
+  // odometry that its registration covariance did not admit, and psi_c's variance grows by the
+  // excess before that update (heading_drifts()). Returns whether z was used.
   bool UpdateHeading(double z_rad, double r);
   // A gap in the gyro's integration: its heading restarts at the published one (e_g = -the
   // error of psi_c), its bias and scale error kept. Returns the reference's new heading offset
@@ -337,28 +337,24 @@ class GnssFilter {
   int heading_updates_ = 0;
   int heading_drifts_ = 0;
   int heading_rejected_ = 0;
-  // Heading comparisons (UpdateHeading): the last one used, and one past the gate held out
-  // until the next (its z and excess variance), each with what happened since: psi_c's drift,
-  // the gyro's time and turn, and that comparison's white variance.
-  struct HeadingSpan {
-    double drift_var = 0.0;
-    double dt_s = 0.0;
-    double dyaw_rad = 0.0;
+  // Heading comparisons (UpdateHeading): the last one used (its residual after the update) and
+  // one past the gate held out until the next (its innovation and excess variance), each with
+  // h P h then and its white variance.
+  struct HeadingMark {
+    double y = 0.0;
+    double hph = 0.0;
     double r = 0.0;
   };
   struct HeadingChange {
-    double d = 0.0;  // z's change less the gyro's estimated drift
+    double d = 0.0;  // the innovation's change
     double v = 0.0;  // its variance
   };
-  HeadingChange ChangeSince(double z0, const HeadingSpan& span, double r, double z) const;
-  bool UseHeading(const Vec& h, double y, double r, double z_rad);
+  bool UseHeading(const Vec& h, double y, double r);
   bool have_heading_ = false;
-  double heading_z_ = 0.0;
-  HeadingSpan heading_span_;
+  HeadingMark heading_used_mark_;
   bool heading_pending_ = false;
-  double heading_pending_z_ = 0.0;
+  HeadingMark heading_pending_mark_;
   double heading_pending_excess_ = 0.0;
-  HeadingSpan heading_pending_span_;
   Eigen::Vector2d drift_scale_ = Eigen::Vector2d::Ones();
   Eigen::Vector3d mean_innovation_ = Eigen::Vector3d::Zero();
   // The covariance of mean_innovation_ for white innovations: sum of w_k^2 S_k over its fixes.

@@ -24,6 +24,8 @@ class GyroHeading {
   // The unwrapped heading (rad) at t_s: interpolated in the history, carried on by the last
   // rate past its end (a sweep end between two samples).
   double YawAt(double t_s) const;
+  // The heading rate of the last sample (rad/s, about W's vertical).
+  double yaw_rate_radps() const { return yaw_rate_; }
 
  private:
   bool started_ = false;

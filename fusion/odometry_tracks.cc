@@ -109,8 +109,16 @@ void Odometry::Impl::UpdateGyroHeading(double t_end,
   // At a keyframe, whose registration's heading error becomes the map's and so psi_c's drift
   // (AddDrift): the gyro's heading against the odometry's, with the registration's yaw variance
   // as the odometry's white heading noise.
-  // A sweep with a fault (a gap, an out-of-order message, an implausible IMU) is not compared.
-  if (drifted && !faulty) filter_.UpdateHeading(yaw + gyro_offset_ - odom_yaw, reg_cov_(5, 5));
+  // A sweep with a fault (a gap, an out-of-order message, an implausible IMU) is not compared,
+  // nor one in a turn: any offset between the sweep's pose and the IMU's time (the observer's
+  // lag, a clock offset) reads as heading error times the rate. At a 20 deg/s U-turn 5 ms is
+  // 0.1 deg (standard, seed 9: 0.12 deg taken for drift, glio 0.031 -> 0.058 m); below 1 deg/s
+  // it is under a quarter of the 0.02 deg a registration claims.
+  constexpr double kStraightRateRadps = 1.0 * glio::units::kDegToRad;
+  const bool straight = std::abs(gyro_.yaw_rate_radps()) < kStraightRateRadps;
+  if (drifted && !faulty && straight) {
+    filter_.UpdateHeading(yaw + gyro_offset_ - odom_yaw, reg_cov_(5, 5));
+  }
   gnss_counts_.heading_updates = filter_.heading_updates();
   gnss_counts_.heading_rejected = filter_.heading_rejected();
   gnss_counts_.heading_drifts = filter_.heading_drifts();
