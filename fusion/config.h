@@ -116,7 +116,7 @@ struct GnssConfig {
   // registration's heading is weak and costs a little where it is strong. Measured with the
   // brake (`glio sweep S --seeds 10` with it off, `glio run S --seed N --set run.modes=[glio]
   // --set fusion.gnss_gyro_heading=true`, anchored ATE against min(lio, gnss)): vineyard, misses
-  // (> 1.05x) 7 -> 6 of 10, seed 10 1.28x -> 0.75x, seed 2 2.19x -> 1.55x; faults 0 -> 0, every
+  // (> 1.05x) 7 -> 6 of 10, seed 10 1.28x -> 0.74x, seed 2 2.19x -> 1.55x; faults 0 -> 0, every
   // seed as good or better (seed 8 0.94x -> 0.67x), rotation above lio's 4 -> 2 seeds; standard
   // seed 9 1.01x -> 1.15x (0.004 deg of the gyro's own error in a heading the 128-beam
   // registration holds to 0.03 deg); bumpy seed 1 0.0126 -> 0.0144 m (lio 0.0127 m).

@@ -375,19 +375,23 @@ bool GnssFilter::UpdateHeading(double z_rad, double r) {
   // heading drifted by it and its registration covariance did not admit it, so psi_c's variance
   // grows by the excess (covariance matching, Mohamed & Schwarz 1999) and the update follows the
   // gyro; if not, it was a fault and this one is tested on its own.
+  struct Change {
+    double d;  // the innovation's change
+    double v;  // its variance
+  };
   const auto change = [&](const HeadingMark& since) {
-    return HeadingChange{y - since.y, std::max(0.0, hph - since.hph) + r + since.r};
+    return Change{y - since.y, std::max(0.0, hph - since.hph) + r + since.r};
   };
   if (heading_pending_) {
     heading_pending_ = false;
-    const HeadingChange c = change(heading_pending_mark_);
+    const Change c = change(heading_pending_mark_);
     if (c.d * c.d <= config_.course_gate_chi2 * c.v) {
       P_(kPsiC, kPsiC) += heading_pending_excess_;
       ++heading_drifts_;
       return UseHeading(h, y, r);
     }
   }
-  const HeadingChange c = have_heading_ ? change(heading_used_mark_) : HeadingChange{y, s};
+  const Change c = have_heading_ ? change(heading_used_mark_) : Change{y, s};
   if (c.d * c.d > config_.course_gate_chi2 * c.v) {
     heading_pending_ = true;
     heading_pending_mark_ = HeadingMark{y, hph, r};

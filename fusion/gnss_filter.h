@@ -286,9 +286,8 @@ class GnssFilter {
   int heading_updates() const { return heading_updates_; }
   int heading_drifts() const { return heading_drifts_; }
   int heading_rejected() const { return heading_rejected_; }
-  // The gyro's residual z bias (rad/s) and scale error as estimated.
+  // The gyro's residual z bias (rad/s) as estimated.
   double gyro_bias_radps() const { return x_(18); }
-  double gyro_scale() const { return x_(19); }
   // The adaptive scales of the horizontal and the vertical drift (AdaptDrift); the larger.
   const Eigen::Vector2d& drift_scales() const { return drift_scale_; }
   double drift_scale() const { return drift_scale_.maxCoeff(); }
@@ -344,10 +343,6 @@ class GnssFilter {
     double y = 0.0;
     double hph = 0.0;
     double r = 0.0;
-  };
-  struct HeadingChange {
-    double d = 0.0;  // the innovation's change
-    double v = 0.0;  // its variance
   };
   bool UseHeading(const Vec& h, double y, double r);
   bool have_heading_ = false;

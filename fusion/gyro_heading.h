@@ -18,8 +18,8 @@ class GyroHeading {
   // The calibration's end: attitude q_world_body, heading 0 at t_s.
   void Start(double t_s, const Eigen::Quaterniond& q_world_body);
   bool started() const { return started_; }
-  // A body rate sample (bias removed, rad/s) at t_s; the previous sample's rate is held over
-  // the interval since it (the IMU's zero-order hold).
+  // A body rate sample (bias removed, rad/s) at t_s; the interval since the previous one turns
+  // by their mean rate.
   void Add(double t_s, const Eigen::Vector3d& omega_body_radps);
   // The unwrapped heading (rad) at t_s: interpolated in the history, carried on by the last
   // rate past its end (a sweep end between two samples).
@@ -31,10 +31,11 @@ class GyroHeading {
   bool started_ = false;
   double t_s_ = 0.0;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  double heading_ = 0.0;  // of q_, wrapped
   Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;                     // unwrapped
-  double yaw_rate_ = 0.0;                // of the held rate, about W's z
-  std::deque<Eigen::Vector2d> history_;  // (t, unwrapped yaw), the last kHistoryS
+  double yaw_rate_ = 0.0;                // of the last sample, about W's z
+  std::deque<Eigen::Vector2d> history_;  // (t, unwrapped yaw) over the last second
 };
 
 }  // namespace fusion

@@ -57,6 +57,12 @@ struct Odometry::Impl {
   bool UsesImu() const { return config_.mode != Mode::kLo; }
   bool UsesGnss() const { return config_.mode == Mode::kGlio || config_.mode == Mode::kGnss; }
   bool UsesLidar() const { return config_.mode != Mode::kGnss; }
+  // The GNSS filter's gyro heading reference (gnss_fusion: filter, mode glio): only then is the
+  // gyro integrated on its own.
+  bool UsesGyroHeading() const {
+    return config_.gnss.gyro_heading && config_.mode == Mode::kGlio &&
+           config_.gnss.fusion == GnssFusion::kFilter;
+  }
   // glio with gnss_fusion: filter: GNSS corrects the output frame only (fusion/gnss_filter.h).
   bool FiltersGnss() const {
     return config_.mode == Mode::kGlio && config_.gnss.fusion == GnssFusion::kFilter;

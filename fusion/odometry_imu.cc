@@ -30,7 +30,9 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     return;
   }
   imu_buffer_.push_back(s);
-  gyro_.Add(s.t_s, extrinsics_.T_body_imu.linear() * s.gyro_radps - calibration_.gyro_bias_radps);
+  if (gyro_.started()) {
+    gyro_.Add(s.t_s, extrinsics_.T_body_imu.linear() * s.gyro_radps - calibration_.gyro_bias_radps);
+  }
   PropagateLive(s);
   if (pending_scan_ && s.t_s >= pending_end_s_) {
     PointCloud c = std::move(*pending_scan_);
@@ -51,7 +53,7 @@ void Odometry::Impl::FinishCalibration(double t_s) {
   initialized_ = true;
   live_ = observer_.nav;
   live_has_prev_ = false;
-  gyro_.Start(t_s, calibration_.q_world_body);
+  if (UsesGyroHeading()) gyro_.Start(t_s, calibration_.q_world_body);
   gyro_start_s_ = t_s;
   gyro_break_ = false;
 }

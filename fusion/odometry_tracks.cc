@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/heading.h"
 #include "common/units.h"
 #include "fusion/odometry_impl.h"
 #include "fusion/odometry_internal.h"
@@ -75,7 +76,7 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   constexpr double kBiasInstabilityTauS = 100.0;
   const double n = config_.imu.gyro_noise_density_dps_rthz * glio::units::kDegToRad;
   const double b = config_.imu.gyro_bias_instability_dph * glio::units::kDegToRad / 3600.0;
-  fc.gyro_heading = config_.gnss.gyro_heading && UsesImu();
+  fc.gyro_heading = UsesGyroHeading();
   fc.gyro_noise_density_radps_rthz = n;
   fc.gyro_bias_sigma_radps = std::sqrt(n * n / config_.imu.calibration_s + b * b);
   fc.gyro_bias_walk_radps2_rthz = b * std::sqrt(3.0 / kBiasInstabilityTauS);
@@ -98,7 +99,7 @@ void Odometry::Impl::UpdateGyroHeading(double t_end,
   filter_.PropagateGyro(std::max(0.0, t_end - gyro_t_s_), yaw - gyro_yaw_);
   gyro_t_s_ = t_end;
   gyro_yaw_ = yaw;
-  const double odom_yaw = std::atan2(R_ob(1, 0), R_ob(0, 0));
+  const double odom_yaw = glio::HeadingRad(R_ob);
   if (gyro_break_) {
     // An IMU gap: the integration lost the turn over it. The reference restarts at the
     // published heading (its offset), the bias and scale error kept.

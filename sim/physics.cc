@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include "common/heading.h"
 #include "common/units.h"
 #include "sim/mjcf.h"
 
@@ -81,8 +82,6 @@ Eigen::Vector3d BodyAngularRate(const mjData* d) {
 
 namespace {
 
-double BrakeHeading(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
 // The brake's generalised forces on the free joint (qfrc_applied: world-axes force, body-axes
 // torque), or none when it is off.
 void ApplyParkingBrake(const PhysicsModel& physics, mjData* d, ParkingBrake* brake, bool on) {
@@ -98,7 +97,7 @@ void ApplyParkingBrake(const PhysicsModel& physics, mjData* d, ParkingBrake* bra
   if (!brake->engaged) {
     brake->engaged = true;
     brake->xy = T.translation().head<2>();
-    brake->yaw_rad = BrakeHeading(T.linear());
+    brake->yaw_rad = glio::HeadingRad(T.linear());
     brake->mass_kg = m->body_subtreemass[physics.base_body];
     // The yaw inertia of the whole robot about its vertical: the free joint's rotational block
     // of the joint-space inertia (qM, filled by the last mj_forward), turned into W's axes.
@@ -116,7 +115,7 @@ void ApplyParkingBrake(const PhysicsModel& physics, mjData* d, ParkingBrake* bra
       (kOmega * kOmega * (brake->xy - T.translation().head<2>()) - 2.0 * kOmega * v);
   const double yaw_rate = (T.linear() * BodyAngularRate(d)).z();
   const double yaw_error =
-      std::remainder(brake->yaw_rad - BrakeHeading(T.linear()), 2.0 * glio::units::kPi);
+      std::remainder(brake->yaw_rad - glio::HeadingRad(T.linear()), 2.0 * glio::units::kPi);
   const double tz =
       brake->yaw_inertia_kgm2 * (kOmega * kOmega * yaw_error - 2.0 * kOmega * yaw_rate);
   const Eigen::Vector3d torque_body = T.linear().transpose() * Eigen::Vector3d(0.0, 0.0, tz);
