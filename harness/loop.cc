@@ -19,6 +19,7 @@
 #include "harness/fault_scores.h"
 #include "harness/simulation.h"
 #include "metrics/metrics_anchor.h"
+#include "metrics/mode_traits.h"
 
 namespace harness {
 
@@ -122,7 +123,9 @@ void FinishCore(const reports::Trajectory& truth, Core* c) {
   if (c->tally) c->run.faults_detected = c->tally->detected();
   const std::vector<fusion::StampedPose> poses = c->estimator->Poses();
   c->run.estimate_world = ToTrajectory(poses, Eigen::Isometry3d::Identity());
-  c->run.T_orchard_world = metrics::AnchorToTruth(truth, c->run.estimate_world);
+  c->run.T_orchard_world =
+      metrics::AnchorToTruth(truth, c->run.estimate_world,
+                             metrics::DefaultAnchor(metrics::TraitsOf(c->run.mode).uses_imu));
   c->run.estimate_orchard = ToTrajectory(poses, c->run.T_orchard_world);
 }
 

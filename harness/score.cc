@@ -8,6 +8,7 @@
 #include "common/input_error.h"
 #include "harness/scenario_loader.h"
 #include "metrics/metrics_anchor.h"
+#include "metrics/mode_traits.h"
 #include "worlds/generate.h"
 
 namespace harness {
@@ -107,7 +108,8 @@ std::vector<std::pair<std::string, std::string>> AddEstimatesToRunFolder(
     std::string failure = x.failure.value_or("");
     if (failure.empty() && x.trajectory.empty()) failure = "the estimate has no poses";
     if (failure.empty()) {
-      const reports::Trajectory anchored = metrics::AnchorOnTruth(folder.truth, x.trajectory);
+      const reports::Trajectory anchored = metrics::AnchorOnTruth(
+          folder.truth, x.trajectory, metrics::DefaultAnchor(metrics::TraitsOf(x.name).uses_imu));
       try {
         const metrics::RunMetrics m = ScoreOne(folder, context, x.name, anchored);
         PutMode(x.name, m.report, m.errors, &folder);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/heading.h"
 #include "common/pose_interpolation.h"
 
 namespace metrics {
@@ -32,15 +33,24 @@ reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
 }
 
 Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
-                                const reports::Trajectory& estimate_world) {
+                                const reports::Trajectory& estimate_world,
+                                Anchor anchor) {
   if (truth.empty() || estimate_world.empty()) return Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d T_orchard_body = InterpolatePose(truth, estimate_world.t_s.front());
-  return T_orchard_body * estimate_world.Pose(0).inverse();
+  const Eigen::Isometry3d T_world_body = estimate_world.Pose(0);
+  if (anchor == Anchor::kPose) return T_orchard_body * T_world_body.inverse();
+  const double yaw =
+      glio::HeadingRad(T_orchard_body.linear()) - glio::HeadingRad(T_world_body.linear());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = T_orchard_body.translation() - T.linear() * T_world_body.translation();
+  return T;
 }
 
 reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
-                                  const reports::Trajectory& estimate) {
-  return TransformTrajectory(AnchorToTruth(truth, estimate), estimate);
+                                  const reports::Trajectory& estimate,
+                                  Anchor anchor) {
+  return TransformTrajectory(AnchorToTruth(truth, estimate, anchor), estimate);
 }
 
 }  // namespace metrics

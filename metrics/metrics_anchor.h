@@ -16,13 +16,31 @@ Eigen::Isometry3d InterpolatePose(const reports::Trajectory& trajectory, double 
 reports::Trajectory TransformTrajectory(const Eigen::Isometry3d& T_a_b,
                                         const reports::Trajectory& in);
 
+// What the anchor corrects of the first pose. kPose: all of it. kPositionYaw: its position and
+// heading, not its roll and pitch, for an estimator with an IMU: gravity makes its roll and pitch
+// observable, so its world frame's levelling is its own estimate and its error an error of the
+// run, as in the 4-DoF alignment of visual-inertial odometry (Zhang & Scaramuzza, "A Tutorial
+// on Quantitative Trajectory Evaluation for Visual(-Inertial) Odometry", IROS 2018, sec. III).
+// Anchoring its tilt as well would turn the whole run by the static calibration's levelling
+// error (the accelerometer's bias over g, a milliradian for an industrial MEMS): free for an
+// estimate that stays in that frame (lio), and a tilt of a milliradian, 8 cm over an 80 m row,
+// put into one whose GNSS heights have levelled it (glio, gnss).
+enum class Anchor { kPose, kPositionYaw };
+
+// kPositionYaw for modes with an IMU, kPose otherwise (ModeTraits).
+inline Anchor DefaultAnchor(bool uses_imu) {
+  return uses_imu ? Anchor::kPositionYaw : Anchor::kPose;
+}
+
 // T_truth_world: maps the first estimated pose onto the truth at the same time (truth
-// interpolated); identity when either is empty.
+// interpolated), all of it or its position and heading; identity when either is empty.
 Eigen::Isometry3d AnchorToTruth(const reports::Trajectory& truth,
-                                const reports::Trajectory& estimate_world);
+                                const reports::Trajectory& estimate_world,
+                                Anchor anchor);
 
 // Every pose of `estimate` mapped so that its first pose lies on the truth at that time.
 reports::Trajectory AnchorOnTruth(const reports::Trajectory& truth,
-                                  const reports::Trajectory& estimate);
+                                  const reports::Trajectory& estimate,
+                                  Anchor anchor);
 
 }  // namespace metrics

@@ -17,6 +17,7 @@
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "metrics/metrics.h"
+#include "metrics/mode_traits.h"
 #include "reports/git_commit.h"
 #include "reports/run_folder.h"
 
@@ -146,8 +147,10 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
   const std::string mode = fusion::ToString(config.mode);
   // Anchor as the loop does: the first estimated pose onto the truth at its time.
   score.anchored = !gt.empty() && !result.estimate_world.empty();
-  score.estimate =
-      score.anchored ? metrics::AnchorOnTruth(gt, result.estimate_world) : result.estimate_world;
+  score.estimate = score.anchored ? metrics::AnchorOnTruth(
+                                        gt, result.estimate_world,
+                                        metrics::DefaultAnchor(metrics::TraitsOf(mode).uses_imu))
+                                  : result.estimate_world;
 
   reports::RunReport& report = score.report;
   report.scenario = result.metadata.source.empty()

@@ -123,6 +123,42 @@ TEST(MetricsHonest, AnchoredAteBesideTheAlignedOne) {
   EXPECT_FALSE(m.condition.ill_conditioned);
 }
 
+TEST(MetricsHonest, AnchorKeepsTheLevellingOfAnEstimatorWithAnIMU) {
+  // An estimate that is right in position and heading but whose first pose is tilted by 1 mrad
+  // (a static calibration's levelling error) against a truth whose first pose is tilted too.
+  const Eigen::Isometry3d truth0 = [] {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    T.translation() = Eigen::Vector3d(3.0, 4.0, 1.0);
+    return T;
+  }();
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(1e-3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Trajectory truth, estimate;
+  truth.Push(0.0, truth0.translation(), Eigen::Quaterniond(truth0.linear()));
+  truth.Push(1.0, truth0.translation() + Eigen::Vector3d(80.0, 0.0, 0.0),
+             Eigen::Quaterniond(truth0.linear()));
+  // In its own frame: turned by 1.2 rad about z and offset, with the tilt on its attitude.
+  const Eigen::Matrix3d Rw = Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d pw(-2.0, 7.0, 0.5);
+  for (int i = 0; i < 2; ++i) {
+    estimate.Push(truth.t_s[i], Rw * truth.position_m[i] + pw,
+                  Eigen::Quaterniond(Rw * tilt * truth.rotation[i].toRotationMatrix()));
+  }
+  // Position and heading: the estimate's positions land on the truth's (to the 4e-6 rad the tilt
+  // moves the heading of a pitched body by, 0.3 mm over the leg), its tilt stays.
+  const Trajectory yaw = AnchorOnTruth(truth, estimate, Anchor::kPositionYaw);
+  for (int i = 0; i < 2; ++i) EXPECT_LT((yaw.position_m[i] - truth.position_m[i]).norm(), 1e-3);
+  EXPECT_NEAR(yaw.rotation[0].angularDistance(truth.rotation[0]), 1e-3, 1e-6);
+  // The whole pose: the first attitude is the truth's, and the 80 m leg is turned by the tilt.
+  const Trajectory pose = AnchorOnTruth(truth, estimate, Anchor::kPose);
+  EXPECT_LT(pose.rotation[0].angularDistance(truth.rotation[0]), 1e-9);
+  EXPECT_NEAR((pose.position_m[1] - truth.position_m[1]).norm(), 0.08, 0.005);
+  EXPECT_EQ(DefaultAnchor(true), Anchor::kPositionYaw);
+  EXPECT_EQ(DefaultAnchor(false), Anchor::kPose);
+}
+
 // Epochs every 0.1 s over [0, 40]: fixed, none in [10, 20), then `back` from 20 on.
 std::vector<GnssEpochRecord> OutageEpochs(fusion::GnssStatus back) {
   std::vector<GnssEpochRecord> out;
