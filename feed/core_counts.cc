@@ -74,6 +74,11 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   faults_json["gnss_heading_rejected"] = gnss.heading_rejected;
   faults_json["gnss_gyro_restarts"] = gnss.gyro_restarts;
   faults_json["gnss_gyro_bias_dps"] = gnss.gyro_bias_dps;
+  faults_json["gnss_level_updates"] = gnss.level_updates;
+  faults_json["gnss_level_drifts"] = gnss.level_drifts;
+  faults_json["gnss_level_rejected"] = gnss.level_rejected;
+  faults_json["gnss_accel_bias_mg"] = gnss.accel_bias_mg;
+  faults_json["gnss_level_scale_max"] = gnss.level_scale_max;
 }
 
 }  // namespace feed

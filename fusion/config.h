@@ -121,6 +121,14 @@ struct GnssConfig {
   // seed 9 1.01x -> 1.15x (0.004 deg of the gyro's own error in a heading the 128-beam
   // registration holds to 0.03 deg); bumpy seed 1 0.0126 -> 0.0144 m (lio 0.0127 m).
   bool gyro_heading = false;
+  // The accelerometer as an inclinometer of the odometry frame, a reference for the levelling
+  // (gnss_filter.h, UpdateLevel; fusion/gravity_level.h; its error model is imu.accel_*), over
+  // windows of level_window_s.
+  bool gravity_level = false;
+  double level_window_s = 5.0;
+  // Largest adaptive scale of the levelling's drift noise, taught by the windows alone
+  // (gnss_filter.h, UpdateLevel): 1000 in variance, about 30x the registrations' roll and pitch.
+  double level_scale_max = 1000.0;
 };
 
 // IMU (sec. 2.1 (2)); keys fusion.imu_* and fusion.gravity_mps2.
@@ -138,6 +146,14 @@ struct ImuConfig {
   double gyro_noise_density_dps_rthz = 0.007;
   double gyro_bias_instability_dph = 8.0;
   double gyro_scale_error_ppm = 1000.0;
+  // The accelerometer's error model for the levelling reference (fusion.gnss_gravity_level),
+  // horizontal axes. Noise density: MTi-630 data sheet, 60 ug/sqrt(Hz). The horizontal bias
+  // after the static calibration (which takes it for tilt): the turn-on residual of an
+  // industrial MEMS accelerometer, 1 mg (an assumption; the simulator's MTi-630 preset uses it),
+  // and the triad's axis misalignment, 0.1 deg after factory calibration (ADIS16475 data sheet),
+  // which turns g into a body-fixed 1.7 mg: 2 mg in quadrature.
+  double accel_noise_density_ug_rthz = 60.0;
+  double accel_bias_sigma_mg = 2.0;
 };
 
 // Preprocessing (sec. 2.1 (1)), subsampling (KISS-ICP: map at 0.5 v, registration 1.5 v), the
@@ -208,6 +224,9 @@ void VisitFields(Config& c, V& v) {
   v.Value("gnss_odometry_yaw_sigma_deg", &c.gnss.odometry_yaw_sigma_deg, 0.0, 30.0);
   v.Value("registration_drift_floor_m", &c.gnss.registration_drift_floor_m, 0.0, 10.0);
   v.Flag("gnss_gyro_heading", &c.gnss.gyro_heading);
+  v.Flag("gnss_gravity_level", &c.gnss.gravity_level);
+  v.Value("gnss_level_window_s", &c.gnss.level_window_s, 0.5, 600.0);
+  v.Value("gnss_level_scale_max", &c.gnss.level_scale_max, 1.0, 1e6);
   v.Value("imu_calibration_s", &c.imu.calibration_s, 0.5, 30.0);
   v.Value("imu_max_gap_s", &c.imu.max_gap_s, 0.001, 10.0);
   v.Value("imu_max_horizontal_accel_mps2", &c.imu.max_horizontal_accel_mps2, 0.1, 1000.0);
@@ -215,6 +234,8 @@ void VisitFields(Config& c, V& v) {
   v.Value("imu_gyro_noise_density_dps_rthz", &c.imu.gyro_noise_density_dps_rthz, 0.0, 10.0);
   v.Value("imu_gyro_bias_instability_dph", &c.imu.gyro_bias_instability_dph, 0.0, 36000.0);
   v.Value("imu_gyro_scale_error_ppm", &c.imu.gyro_scale_error_ppm, 0.0, 1e5);
+  v.Value("imu_accel_noise_density_ug_rthz", &c.imu.accel_noise_density_ug_rthz, 0.0, 1e5);
+  v.Value("imu_accel_bias_sigma_mg", &c.imu.accel_bias_sigma_mg, 0.0, 1000.0);
   v.Value("accel_bias_max_mps2", &c.observer.accel_bias_max_mps2, 0.0, 50.0);
   v.Value("gyro_bias_max_radps", &c.observer.gyro_bias_max_radps, 0.0, 10.0);
   v.Value("self_box_m", &c.map.self_box_m, 0.0, 5.0);

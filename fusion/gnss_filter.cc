@@ -25,6 +25,7 @@ constexpr int kLevel = 15;  // (roll, pitch) of C: the odometry frame's levellin
 constexpr int kEg = 17;     // the gyro heading's error, its residual bias and scale error
 constexpr int kBg = 18;
 constexpr int kSg = 19;
+constexpr int kBa = 20;  // the accelerometer's horizontal bias (body x, y)
 
 Eigen::Matrix3d Yaw(double psi) {
   return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
@@ -110,13 +111,16 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
   // its height only; the levelling and the yaw keep the registration's own (gnss_filter.h: a
   // receiver's persistent vertical error must not tilt the published attitude).
   Eigen::Matrix<double, 6, 1> root;
+  // The levelling's own scale (UpdateLevel) is taught by the accelerometer alone, never by the
+  // fixes.
   root << std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.y()),
-      1.0, 1.0, 1.0;
+      std::sqrt(level_scale_), std::sqrt(level_scale_), 1.0;
   const Eigen::Matrix<double, 6, 6> Q =
       root.asDiagonal() * (G * cov_local * G.transpose()) * root.asDiagonal();
   // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
   P_(idx, idx) += Q;
+  level_drift_var_ += (Q(3, 3) + Q(4, 4)) / level_scale_;
 }
 
 double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
@@ -425,6 +429,126 @@ double GnssFilter::RestartGyro() {
   P_.col(kEg) = -P_.col(kPsiC);
   P_(kEg, kEg) = P_(kPsiC, kPsiC);
   return x_(kPsiC);
+}
+
+namespace {
+
+// The levelling measurement's map of a tilt e (about W's x, y) to z = (-e_y, e_x).
+Eigen::Matrix2d TiltToLevelZ() {
+  Eigen::Matrix2d m;
+  m << 0.0, -1.0, 1.0, 0.0;
+  return m;
+}
+
+}  // namespace
+
+void GnssFilter::StartLevel(const Eigen::Matrix3d& R_calib, const Eigen::Vector2d& drift_tilt_var) {
+  if (!initialized_ || !config_.gravity_level) return;
+  // The calibration levelled W by the mean specific force, the bias with it: at rest
+  // z = (-e_y, e_x) + R_xy b / g read 0 there, so the levelling error the correction must undo is
+  // e = -M^-1 R_xy b / g (M = TiltToLevelZ, orthogonal), correlated with b through that map.
+  const Eigen::Matrix2d M = TiltToLevelZ();
+  const Eigen::Matrix2d A = -M.transpose() * R_calib.topLeftCorner<2, 2>() / config_.gravity_mps2;
+  const double vb = config_.accel_bias_sigma_mps2 * config_.accel_bias_sigma_mps2;
+  P_.middleRows<2>(kBa).setZero();
+  P_.middleCols<2>(kBa).setZero();
+  x_.segment<2>(kBa).setZero();
+  P_.block<2, 2>(kBa, kBa) = vb * Eigen::Matrix2d::Identity();
+  P_.block<2, 2>(kLevel, kBa) = vb * A;
+  P_.block<2, 2>(kBa, kLevel) = vb * A.transpose();
+  P_.block<2, 2>(kLevel, kLevel) += vb * A * A.transpose();
+  // The odometry's tilt before the filter started (Initialize sets the levelling to 0 exactly).
+  P_(kLevel, kLevel) += std::max(0.0, drift_tilt_var.x());
+  P_(kLevel + 1, kLevel + 1) += std::max(0.0, drift_tilt_var.y());
+  level_pending_ = false;
+  level_scale_ = 1.0;
+  level_post_var_ = P_.block<2, 2>(kLevel, kLevel).trace();
+  level_drift_var_ = 0.0;
+}
+
+bool GnssFilter::UpdateLevel(const LevelSample& sample, const Eigen::Vector3d& p_odom) {
+  if (!initialized_ || !config_.gravity_level || !sample.z.allFinite() || !(sample.r > 0.0) ||
+      !sample.R_mean.allFinite()) {
+    return false;
+  }
+  // The published attitude is R_c D R_O D^-1 (Output): to first order turned by
+  // e = level + (I - Rbar) d (d the track's roll, pitch and yaw), Rbar the window's mean R_O.
+  Eigen::Matrix<double, 3, kN> E = Eigen::Matrix<double, 3, kN>::Zero();
+  E(0, kLevel) = 1.0;
+  E(1, kLevel + 1) = 1.0;
+  const Eigen::Matrix3d conj = Eigen::Matrix3d::Identity() - sample.R_mean;
+  E.middleCols<2>(kTilt) = conj.leftCols<2>();
+  E.col(kPsiE) = conj.col(2);
+  Eigen::Matrix<double, 2, kN> H = TiltToLevelZ() * E.topRows<2>();
+  H.middleCols<2>(kBa) = sample.R_mean.topLeftCorner<2, 2>() / config_.gravity_mps2;
+  const Eigen::Vector2d y = sample.z - H * x_;
+  const Eigen::Matrix2d R = sample.r * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d S = H * P_ * H.transpose() + R;
+  const Eigen::LDLT<Eigen::Matrix2d> S_ldlt(S);
+  if (S_ldlt.info() != Eigen::Success || !(S.determinant() > 0.0)) return false;
+  const double nis = y.dot(S_ldlt.solve(y));
+  // The levelling's drift as the windows see it (covariance matching of the process noise,
+  // Mohamed & Schwarz 1999): E|y|^2 = tr(H P+ H^T) + 2 r + the drift since the last update, so
+  // |y|^2 less the first two estimates that drift, and against the registrations' own since
+  // then it is a scale of their roll and pitch covariance, averaged over kLevelScaleWindows
+  // windows within [1, level_scale_max], held-out windows included (they are the ones that
+  // show it). The registration's covariance is optimistic (Brossard
+  // et al., ICRA 2020), most where the scan constrains the attitude least: a 16-beam scan in
+  // narrow rows (vineyard, seed 7) tilts by tenths of a degree between windows 5 s apart where
+  // it claims hundredths. The windows' attitude reference is the accelerometer, whose error the
+  // model bounds: no receiver error can raise it.
+  if (level_drift_var_ > 0.0 && config_.level_scale_max > 1.0) {
+    constexpr double kLevelScaleWindows = 8.0;
+    const double seen = y.squaredNorm() - level_post_var_ - 2.0 * sample.r;
+    const double ratio = std::clamp(seen / level_drift_var_, 1.0, config_.level_scale_max);
+    level_scale_ += (ratio - level_scale_) / kLevelScaleWindows;
+  }
+  // The next window's reference: the levelling's variance after this one (held out: unchanged).
+  const auto mark = [this] {
+    level_post_var_ = P_.block<2, 2>(kLevel, kLevel).trace();
+    level_drift_var_ = 0.0;
+  };
+  // Past the gate the accelerometer, whose error the model bounds (its white noise, the ends'
+  // velocity error, the bias state), and the odometry's attitude disagree by more than either
+  // admits. A window with an unflagged disturbance would say so once; the odometry frame tilting
+  // by more than its registrations claim (a 16-beam scan in narrow rows: vineyard, seed 7, lio
+  // 0.5 deg off in roll and pitch from the first 10 m while its covariance said hundredths) says
+  // so again at the next window. Then the levelling's variance grows by the excess along the
+  // innovation (covariance matching, Mohamed & Schwarz 1999), as a drift about the sensor's
+  // position now (AddDrift: the frame tilted over the last windows, the track behind turns, the
+  // position here does not), and the update follows the accelerometer; a window the next does
+  // not confirm is dropped.
+  bool confirmed = false;
+  if (level_pending_) {
+    level_pending_ = false;
+    const Eigen::Vector2d d = y - level_pending_y_;
+    const Eigen::Matrix2d C = S + level_pending_S_;
+    confirmed = d.dot(C.ldlt().solve(d)) <= config_.level_gate_chi2;
+  }
+  if (nis > config_.level_gate_chi2 && !confirmed) {
+    level_pending_ = true;
+    level_pending_y_ = y;
+    level_pending_S_ = S;
+    ++level_rejected_;
+    mark();
+    return false;
+  }
+  Eigen::Matrix2d S_used = S;
+  if (nis > config_.level_gate_chi2) {
+    const Eigen::Vector2d u = y.normalized();
+    const double excess = std::max(0.0, y.squaredNorm() - u.dot(S * u));
+    const Eigen::Matrix2d M = TiltToLevelZ();
+    Eigen::Matrix<double, 6, 6> drift = Eigen::Matrix<double, 6, 6>::Zero();
+    drift.block<2, 2>(3, 3) = M.transpose() * (excess * u * u.transpose()) * M;
+    AddDrift(drift, p_odom);
+    S_used = H * P_ * H.transpose() + R;
+    ++level_drifts_;
+  }
+  const Eigen::Matrix<double, kN, 2> K = P_ * H.transpose() * S_used.inverse();
+  Correct<2>(K, H, R, y);
+  mark();
+  ++level_updates_;
+  return true;
 }
 
 bool GnssFilter::ScalarUpdate(const Vec& h, double y, double r) {

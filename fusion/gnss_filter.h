@@ -104,6 +104,20 @@
 // is a fault of that sweep (a mis-stamped sweep in a turn) and is dropped. An IMU gap restarts
 // the reference at the published heading (RestartGyro); the odometry skips sweeps in a turn. It
 // rests on the static calibration's bias; config.h says where it helps and why it is off.
+// Accelerometer levelling (UpdateLevel, GnssFilterConfig::gravity_level, off by default): the
+// fixes' heights see the levelling only as a height error growing over the distance driven, and
+// not at all across a few metres of rows (roll), while a 16-beam odometry in narrow rows tilts
+// by tenths of a degree within seconds (vineyard, seed 7: lio 0.2-0.9 deg off in roll and 0.2-
+// 0.9 deg in pitch, its track sinking 0.43 m over 80 m, its registrations claiming hundredths).
+// Gravity sees the tilt directly: over a window the odometry's specific force, turned into its
+// frame, less its velocity change, is g e_z turned by the frame's tilt (fusion/gravity_level.h),
+// for any motion. Its errors: the accelerometer's white noise, the ends' velocity error and the
+// horizontal bias, which the static calibration took for tilt (W is off level by -b / g turned
+// by the calibration's heading) and which turns with the body: two states (body x, y),
+// correlated with the levelling from the start, told apart from it when the heading changes.
+// A window past the gate is held out until the next confirms it (as the heading's); the
+// levelling's drift noise is scaled by what the windows see of it (covariance matching), a
+// scale no receiver error can raise, since the windows know nothing of GNSS.
 #pragma once
 
 #include <Eigen/Core>
@@ -111,6 +125,7 @@
 #include <array>
 
 #include "common/units.h"
+#include "fusion/gravity_level.h"
 #include "fusion/types.h"
 
 namespace fusion {
@@ -168,6 +183,16 @@ struct GnssFilterConfig {
   double gyro_bias_sigma_radps = 0.0;
   double gyro_bias_walk_radps2_rthz = 0.0;
   double gyro_scale_sigma = 0.0;
+  // The accelerometer's tilt of the odometry frame as a reference for the levelling
+  // (UpdateLevel): false leaves the levelling to the fixes' heights. The horizontal
+  // accelerometer bias's prior 1-sigma after the static calibration (which takes it for tilt),
+  // and gravity; the odometry's Config (imu.accel_*) sets them.
+  bool gravity_level = false;
+  double accel_bias_sigma_mps2 = 0.0;
+  double gravity_mps2 = 9.80665;
+  double level_gate_chi2 = 13.82;  // chi^2(2 DoF) at 99.9 %
+  // Largest adaptive scale of the levelling's drift noise (UpdateLevel); 1 turns it off.
+  double level_scale_max = 1.0;
 };
 
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
@@ -210,9 +235,9 @@ class CourseWindow {
 
 class GnssFilter {
  public:
-  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2), and the gyro heading's error, bias
-  // and scale error (e_g, b_g, s_g).
-  static constexpr int kN = 20;
+  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2), the gyro heading's error, bias
+  // and scale error (e_g, b_g, s_g), and the accelerometer's horizontal bias (body x, y).
+  static constexpr int kN = 22;
   using Vec = Eigen::Matrix<double, kN, 1>;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
@@ -260,6 +285,20 @@ class GnssFilter {
   // error of psi_c), its bias and scale error kept. Returns the reference's new heading offset
   // to add to the odometry's heading: psi_c.
   double RestartGyro();
+  // The accelerometer levelling reference (GnssFilterConfig::gravity_level). StartLevel, right
+  // after Initialize: the static calibration levelled W at attitude R_calib with the
+  // accelerometer's horizontal bias taken for tilt (so the levelling error then is -b / g turned
+  // by R_calib, correlated with the bias state), and the odometry's roll and pitch have drifted
+  // by `drift_tilt_var` (rad^2, its registrations' variance over the keyframes so far).
+  void StartLevel(const Eigen::Matrix3d& R_calib, const Eigen::Vector2d& drift_tilt_var);
+  // A window's tilt (fusion/gravity_level.h): z = (-e_y, e_x) + Rbar_xy b / g, e the published
+  // attitude's tilt error (the levelling, and the track's rotation D conjugating the attitude).
+  // chi^2-gated (2 DoF); past the gate it is held out (level_rejected()), and if the next window
+  // agrees with it the odometry frame tilted by more than its registrations admitted: the
+  // levelling's variance grows by the excess, as a drift about p_odom (the sensor in the
+  // odometry frame), before that update (level_drifts()). Returns
+  // whether z was used.
+  bool UpdateLevel(const LevelSample& sample, const Eigen::Vector3d& p_odom);
 
   // C: odometry frame -> W (without psi_e): R_c = Rx(level roll) Ry(level pitch) Rz(psi_c), t_c.
   Eigen::Isometry3d Correction() const;
@@ -286,6 +325,12 @@ class GnssFilter {
   int heading_updates() const { return heading_updates_; }
   int heading_drifts() const { return heading_drifts_; }
   int heading_rejected() const { return heading_rejected_; }
+  int level_updates() const { return level_updates_; }
+  int level_drifts() const { return level_drifts_; }
+  int level_rejected() const { return level_rejected_; }
+  double level_scale() const { return level_scale_; }
+  // The accelerometer's horizontal bias (body x, y; m/s^2) as estimated.
+  Eigen::Vector2d accel_bias_mps2() const { return x_.segment<2>(20); }
   // The gyro's residual z bias (rad/s) as estimated.
   double gyro_bias_radps() const { return x_(18); }
   // The adaptive scales of the horizontal and the vertical drift (AdaptDrift); the larger.
@@ -336,6 +381,18 @@ class GnssFilter {
   int heading_updates_ = 0;
   int heading_drifts_ = 0;
   int heading_rejected_ = 0;
+  int level_updates_ = 0;
+  int level_drifts_ = 0;
+  int level_rejected_ = 0;
+  // A levelling window past the gate, held out until the next (its innovation and covariance).
+  bool level_pending_ = false;
+  Eigen::Vector2d level_pending_y_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d level_pending_S_ = Eigen::Matrix2d::Zero();
+  // The adaptive scale of the levelling's drift noise, the levelling's variance (trace) after
+  // the last levelling update, and the unscaled drift variance added since.
+  double level_scale_ = 1.0;
+  double level_post_var_ = 0.0;
+  double level_drift_var_ = 0.0;
   // Heading comparisons (UpdateHeading): the last one used (its residual after the update) and
   // one past the gate held out until the next (its innovation and excess variance), each with
   // h P h then and its white variance.

@@ -154,6 +154,11 @@ struct GnssCounters {
   int heading_rejected = 0;       // gnss_filter.h: gyro headings held out by the gate
   int gyro_restarts = 0;          // gnss_filter.h: gyro heading restarts after an IMU gap
   double gyro_bias_dps = 0.0;     // gnss_filter.h: the gyro's residual z bias (last), deg/s
+  int level_updates = 0;          // gnss_filter.h: accelerometer levelling updates
+  int level_drifts = 0;           // gnss_filter.h: of them, past the gate (levelling grown)
+  int level_rejected = 0;         // gnss_filter.h: levelling windows held out by the gate
+  double accel_bias_mg = 0.0;     // gnss_filter.h: the accelerometer's horizontal bias (last)
+  double level_scale_max = 1.0;   // gnss_filter.h: largest adaptive scale of the levelling drift
   double track_yaw_deg = 0.0;     // gnss_filter.h: the estimated track yaw psi_e (last)
   double track_roll_deg = 0.0;    // gnss_filter.h: the estimated track roll and pitch (last)
   double track_pitch_deg = 0.0;

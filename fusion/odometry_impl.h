@@ -63,6 +63,11 @@ struct Odometry::Impl {
     return config_.gnss.gyro_heading && config_.mode == Mode::kGlio &&
            config_.gnss.fusion == GnssFusion::kFilter;
   }
+  // The GNSS filter's accelerometer levelling reference (gnss_fusion: filter, mode glio).
+  bool UsesGravityLevel() const {
+    return config_.gnss.gravity_level && config_.mode == Mode::kGlio &&
+           config_.gnss.fusion == GnssFusion::kFilter;
+  }
   // glio with gnss_fusion: filter: GNSS corrects the output frame only (fusion/gnss_filter.h).
   bool FiltersGnss() const {
     return config_.mode == Mode::kGlio && config_.gnss.fusion == GnssFusion::kFilter;
@@ -125,6 +130,9 @@ struct Odometry::Impl {
                         ScanRecord* rec);
   // gnss_fusion: filter: the GNSS filter started from the tracks' first T_W_G.
   void StartGnssFilter(double t_end, const Eigen::Vector3d& sensor_odom);
+  // The accelerometer levelling reference of the filter (gnss_filter.h, UpdateLevel) at the
+  // sweep end; a sweep with a fault restarts its window.
+  void UpdateGravityLevel(double t_end, bool faulty, const Eigen::Vector3d& sensor_odom);
   // The gyro heading reference of the filter (gnss_filter.h, UpdateHeading) at the sweep end.
   void UpdateGyroHeading(double t_end,
                          bool drifted,
@@ -250,6 +258,10 @@ struct Odometry::Impl {
   double gyro_offset_ = 0.0;
   bool gyro_break_ = false;
   double pre_filter_yaw_var_ = 0.0;
+  // The accelerometer's levelling windows (fusion/gravity_level.h), from the filter's start, and
+  // the roll and pitch drift the keyframes' registrations claimed before it.
+  LevelWindow level_window_;
+  Eigen::Vector2d pre_filter_tilt_var_ = Eigen::Vector2d::Zero();
 
   // Registration and maps.
   VoxelMap map_;

@@ -16,6 +16,7 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     scan_out_of_order_ = true;
     return;
   }
+  const double prev_imu_t_s = last_imu_t_s_;
   if (last_imu_t_s_ > -1e299 && s.t_s - last_imu_t_s_ > config_.imu.max_gap_s) {
     ++faults_.imu_gaps;
     scan_imu_gap_ = true;
@@ -34,6 +35,14 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     gyro_.Add(s.t_s, extrinsics_.T_body_imu.linear() * s.gyro_radps - calibration_.gyro_bias_radps);
   }
   PropagateLive(s);
+  if (level_window_.started()) {
+    // The specific force at the body origin (PropagateLive's, lever arm removed) with the
+    // calibration's bias, not the observer's: the observer's takes the odometry's tilt in
+    // (Eq. 13's b_a follows the position error), which is what the window measures.
+    level_window_.Add(
+        s.t_s - prev_imu_t_s, live_.q_world_body.toRotationMatrix(),
+        live_prev_.accel_body_mps2 + observer_.accel_bias_mps2 - calibration_.accel_bias_mps2);
+  }
   if (pending_scan_ && s.t_s >= pending_end_s_) {
     PointCloud c = std::move(*pending_scan_);
     pending_scan_.reset();

@@ -81,13 +81,49 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   fc.gyro_bias_sigma_radps = std::sqrt(n * n / config_.imu.calibration_s + b * b);
   fc.gyro_bias_walk_radps2_rthz = b * std::sqrt(3.0 / kBiasInstabilityTauS);
   fc.gyro_scale_sigma = config_.imu.gyro_scale_error_ppm * 1e-6;
+  fc.gravity_level = UsesGravityLevel();
+  fc.gravity_mps2 = config_.imu.gravity_mps2;
+  fc.level_scale_max = config_.gnss.level_scale_max;
+  fc.accel_bias_sigma_mps2 = config_.imu.accel_bias_sigma_mg * 1e-3 * config_.imu.gravity_mps2;
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
   filter_T_world_enu0_ = alignment_.T_world_enu();
+  if (fc.gravity_level) {
+    filter_.StartLevel(calibration_.q_world_body.toRotationMatrix(), pre_filter_tilt_var_);
+    level_window_.Start(t_end, observer_.nav.v_world_body);
+  }
   if (!fc.gyro_heading || !gyro_.started()) return;
   gyro_t_s_ = t_end;
   gyro_yaw_ = gyro_.YawAt(t_end);
   filter_.StartGyro(t_end - gyro_start_s_, gyro_yaw_, pre_filter_yaw_var_, sensor_odom);
+}
+
+void Odometry::Impl::UpdateGravityLevel(double t_end,
+                                        bool faulty,
+                                        const Eigen::Vector3d& sensor_odom) {
+  if (!filter_.config().gravity_level) return;
+  const Eigen::Vector3d& v = observer_.nav.v_world_body;
+  if (faulty) {
+    // A gap, an out-of-order message or an implausible IMU in the sweep: the window's integral
+    // or its end velocity is not to be trusted.
+    level_window_.Start(t_end, v);
+    return;
+  }
+  // The odometry's velocity error at each end of a window (1-sigma): an assumption, 0.01 m/s,
+  // five times the 2 mm a registration is off by over its 0.1 s sweep, which the observer's
+  // velocity branch (Eq. 13, gamma4) follows; over a 5 s window it is 0.017 deg of tilt.
+  constexpr double kVelocitySigmaMps = 0.01;
+  const double noise = config_.imu.accel_noise_density_ug_rthz * 1e-6 * config_.imu.gravity_mps2;
+  LevelSample sample;
+  if (level_window_.Finish(t_end, v, config_.gnss.level_window_s, config_.imu.gravity_mps2, noise,
+                           kVelocitySigmaMps, &sample)) {
+    filter_.UpdateLevel(sample, sensor_odom);
+  }
+  gnss_counts_.level_updates = filter_.level_updates();
+  gnss_counts_.level_drifts = filter_.level_drifts();
+  gnss_counts_.level_rejected = filter_.level_rejected();
+  gnss_counts_.level_scale_max = std::max(gnss_counts_.level_scale_max, filter_.level_scale());
+  gnss_counts_.accel_bias_mg = filter_.accel_bias_mps2().norm() / (1e-3 * config_.imu.gravity_mps2);
 }
 
 void Odometry::Impl::UpdateGyroHeading(double t_end,
@@ -133,7 +169,10 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
                                       const Eigen::Vector3d& sensor_odom,
                                       ScanRecord* rec) {
   if (!filter_.initialized()) {
-    if (drifted) pre_filter_yaw_var_ += reg_cov_(5, 5);
+    if (drifted) {
+      pre_filter_yaw_var_ += reg_cov_(5, 5);
+      pre_filter_tilt_var_ += Eigen::Vector2d(reg_cov_(3, 3), reg_cov_(4, 4));
+    }
     AddAlignmentPairs(correction, t_prev, t_end);
     if (alignment_.has_yaw()) {
       StartGnssFilter(t_end, sensor_odom);
@@ -185,6 +224,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     filter_.AddDrift(reg_cov_, sensor_odom);
   }
   UpdateGyroHeading(t_end, drifted, rec->faults != 0, T_ob.linear());
+  UpdateGravityLevel(t_end, rec->faults != 0, sensor_odom);
 }
 
 std::optional<Eigen::Vector3d> Odometry::Impl::GnssOnlyPosition(double t_prev, double t_end) const {

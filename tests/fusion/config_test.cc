@@ -44,7 +44,7 @@ TEST(Config, DefaultsValidate) {
   RangeChecker v;
   VisitFields(c, v);
   EXPECT_TRUE(v.bad.empty()) << v.bad.front();
-  EXPECT_EQ(v.count, 62);
+  EXPECT_EQ(v.count, 67);
 }
 
 TEST(Config, RangesMustBeOrdered) {

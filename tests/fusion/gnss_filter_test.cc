@@ -663,5 +663,100 @@ TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
   EXPECT_NEAR(d.filter.latency_s(), latency, 0.03);
 }
 
+// The accelerometer levelling reference of an MTi-630 class accelerometer (config.h's
+// imu.accel_* defaults: a 2 mg horizontal bias prior), its adaptive scale on.
+GnssFilterConfig LevelConfig() {
+  GnssFilterConfig c;
+  c.gravity_level = true;
+  c.accel_bias_sigma_mps2 = 2e-3 * c.gravity_mps2;
+  c.level_scale_max = 1000.0;
+  return c;
+}
+
+// A window's reading of a needed levelling correction `level` (about W's x, y) and a horizontal
+// accelerometer bias b at heading h: z = (-e_y, e_x) + R_xy b / g (fusion/gravity_level.h).
+LevelSample Window(const Eigen::Vector2d& level, const Eigen::Vector2d& b, double h, double g) {
+  LevelSample s;
+  s.R_mean = Eigen::AngleAxisd(h, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  s.z = Eigen::Vector2d(-level.y(), level.x()) + s.R_mean.topLeftCorner<2, 2>() * b / g;
+  s.r = std::pow(0.01 * kDegToRad, 2);
+  s.duration_s = 5.0;
+  return s;
+}
+
+TEST(GnssFilter, GravityLevelFollowsATiltTheRegistrationsDidNotClaim) {
+  // The registrations claim 0.01 deg of roll and pitch per keyframe; at 10 s the odometry frame
+  // rolls by 0.3 deg (a 16-beam scan in narrow rows: vineyard, seed 7). Its first window is
+  // held out, the next confirms it, and the levelling takes the roll; the scale learns that the
+  // registrations' covariance is optimistic.
+  const double roll = 0.3 * kDegToRad;
+  GnssFilter f(LevelConfig());
+  f.Initialize(0.0);
+  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  const Eigen::Vector2d none = Eigen::Vector2d::Zero();
+  for (double t = 5.0; t <= 40.0 + 1e-9; t += 5.0) {
+    f.AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), Eigen::Vector3d(t, 0.0, 0.0));
+    const Eigen::Vector2d level(t > 10.0 ? roll : 0.0, 0.0);
+    f.UpdateLevel(Window(level, none, 0.0, f.config().gravity_mps2), Eigen::Vector3d(t, 0, 0));
+  }
+  EXPECT_EQ(f.level_rejected(), 1);
+  EXPECT_EQ(f.level_drifts(), 1);
+  EXPECT_NEAR(f.level_rad().x(), roll, 0.05 * roll);
+  EXPECT_LT(std::abs(f.level_rad().y()), 0.01 * roll);
+  EXPECT_GT(f.level_scale(), 10.0);
+  // Without the reference the fixes alone would have to see it: the levelling stays at 0.
+  GnssFilterConfig off = LevelConfig();
+  off.gravity_level = false;
+  GnssFilter g(off);
+  g.Initialize(0.0);
+  g.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  EXPECT_FALSE(
+      g.UpdateLevel(Window(Eigen::Vector2d(roll, 0.0), none, 0.0, 9.8), Eigen::Vector3d::Zero()));
+  EXPECT_EQ(g.level_rad().x(), 0.0);
+}
+
+TEST(GnssFilter, GravityLevelTellsTheAccelerometerBiasFromTheLevellingOverATurn) {
+  // The static calibration at heading 0 took a 1.8 mg horizontal bias for tilt: W is off level
+  // by -M^-1 b / g, and at heading 0 the windows read 0. After a U-turn the bias turns with the
+  // body and the levelling does not: the windows read -2 b / g, and the filter splits it.
+  const double g = LevelConfig().gravity_mps2;
+  const Eigen::Vector2d b(0.015, -0.01);
+  const Eigen::Vector2d level(-b.y() / g, b.x() / g);  // -M^T b / g
+  GnssFilter f(LevelConfig());
+  f.Initialize(0.0);
+  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(Window(level, b, 0.0, g).z.norm(), 0.0, 1e-15);
+    EXPECT_TRUE(f.UpdateLevel(Window(level, b, 0.0, g), Eigen::Vector3d::Zero()));
+  }
+  EXPECT_LT(f.accel_bias_mps2().norm(), 1e-12);  // nothing to tell them apart yet
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(f.UpdateLevel(Window(level, b, glio::units::kPi, g), Eigen::Vector3d::Zero()));
+  }
+  EXPECT_EQ(f.level_rejected(), 0);
+  EXPECT_NEAR(f.accel_bias_mps2().x(), b.x(), 0.05 * b.norm());
+  EXPECT_NEAR(f.accel_bias_mps2().y(), b.y(), 0.05 * b.norm());
+  EXPECT_NEAR(f.level_rad().x(), level.x(), 0.05 * level.norm());
+  EXPECT_NEAR(f.level_rad().y(), level.y(), 0.05 * level.norm());
+}
+
+TEST(GnssFilter, GravityLevelDropsAWindowTheNextDoesNotConfirm) {
+  // One window 0.5 deg off (a disturbance no fault flag caught), then consistent ones: the
+  // levelling stays where it was.
+  GnssFilter f(LevelConfig());
+  f.Initialize(0.0);
+  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  const double g = f.config().gravity_mps2;
+  const Eigen::Vector2d none = Eigen::Vector2d::Zero();
+  EXPECT_FALSE(f.UpdateLevel(Window(Eigen::Vector2d(0.5 * kDegToRad, 0.0), none, 0.0, g),
+                             Eigen::Vector3d::Zero()));
+  EXPECT_EQ(f.level_rad().x(), 0.0);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(f.UpdateLevel(Window(none, none, 0.0, g), Eigen::Vector3d::Zero()));
+  EXPECT_EQ(f.level_rejected(), 1);
+  EXPECT_EQ(f.level_drifts(), 0);
+  EXPECT_LT(std::abs(f.level_rad().x()), 0.01 * kDegToRad);
+}
+
 }  // namespace
 }  // namespace fusion
