@@ -111,20 +111,20 @@ struct GnssConfig {
   // keyframe, ten times what the estimate and the lio runs show.)
   double registration_drift_floor_m = 0.001;
   // The gyro's heading as a reference for the odometry's heading drift psi_c (gnss_filter.h,
-  // UpdateHeading; its error model is imu.gyro_*). It rests on a still robot during the static
-  // calibration (the simulator's robot stands braked). Off by default: it helps where the
-  // registration's heading is weak and costs a little where it is strong. Measured with the
-  // brake (`glio sweep S --seeds 10` with it off, `glio run S --seed N --set run.modes=[glio]
-  // --set fusion.gnss_gyro_heading=true`, anchored ATE against min(lio, gnss)): vineyard, misses
-  // (> 1.05x) 7 -> 6 of 10, seed 10 1.28x -> 0.74x, seed 2 2.19x -> 1.55x; faults 0 -> 0, every
-  // seed as good or better (seed 8 0.94x -> 0.67x), rotation above lio's 4 -> 2 seeds; standard
-  // seed 9 1.01x -> 1.15x (0.004 deg of the gyro's own error in a heading the 128-beam
-  // registration holds to 0.03 deg); bumpy seed 1 0.0126 -> 0.0144 m (lio 0.0127 m).
-  bool gyro_heading = false;
-  // The accelerometer as an inclinometer of the odometry frame, a reference for the levelling
-  // (gnss_filter.h, UpdateLevel; fusion/gravity_level.h; its error model is imu.accel_*), over
-  // windows of level_window_s.
-  bool gravity_level = false;
+  // UpdateHeading; its error model is imu.gyro_*), and the accelerometer as an inclinometer of
+  // the odometry frame, a reference for the levelling (gnss_filter.h, UpdateLevel;
+  // fusion/gravity_level.h; its error model is imu.accel_*), over windows of level_window_s. Both
+  // rest on a still robot during the static calibration (the simulator's robot stands braked).
+  // On by default. Measured with both on against both off, anchored ATE by the first position
+  // and heading (metrics_anchor.h), `glio sweep S --seeds 10` and `glio run S --seed N --set
+  // run.modes=[glio]`, misses (> 1.05x min(lio, gnss)) and rotation above lio's: vineyard misses
+  // 7 -> 3 of 10 (seed 2 2.18x -> 0.86x, seed 8 1.82x -> 0.61x; seeds 5, 7, 9 at 1.16-1.19x, the
+  // heading a 3 s calibration of the gyro bias cannot hold and the 16-beam height), rotation
+  // 0.15-0.56 deg -> 0.17-0.26 deg; faults misses 0 -> 0, rotation above lio's 4 -> 1 (seed 9
+  // 0.059 -> 0.033 m); standard misses 0 -> 1 (seed 5 1.07x, 0.022 m against lio's 0.021 m),
+  // rotation above lio's 4 -> 2, glio 0.021-0.095 m -> 0.022-0.060 m (seed 7 0.076 -> 0.030 m).
+  bool gyro_heading = true;
+  bool gravity_level = true;
   double level_window_s = 5.0;
   // Largest adaptive scale of the levelling's drift noise, taught by the windows alone
   // (gnss_filter.h, UpdateLevel): 1000 in variance, about 30x the registrations' roll and pitch.

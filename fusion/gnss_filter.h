@@ -88,7 +88,8 @@
 // roll and pitch covariance at each keyframe (not by the adaptive scale: see above), and the
 // fixes' heights correct it; the output turns by it, positions and attitude. It differs from the
 // track's tilt above, which tilts the track and not the attitude.
-// Gyro heading (UpdateHeading, GnssFilterConfig::gyro_heading, off by default): the fixes see
+// Gyro heading (UpdateHeading, GnssFilterConfig::gyro_heading; the odometry's Config turns it
+// on): the fixes see
 // the track's whole rotation psi_g + psi_c + psi_e and cannot tell a heading drift of the
 // odometry (psi_c) from T_W_G's yaw (psi_g); their split follows the priors, and the
 // registration's yaw covariance can be optimistic by ten times (vineyard, seed 5: lio's heading
@@ -103,20 +104,21 @@
 // that the next comparison confirms grows psi_c's drift variance by the excess; one it does not
 // is a fault of that sweep (a mis-stamped sweep in a turn) and is dropped. An IMU gap restarts
 // the reference at the published heading (RestartGyro); the odometry skips sweeps in a turn. It
-// rests on the static calibration's bias; config.h says where it helps and why it is off.
-// Accelerometer levelling (UpdateLevel, GnssFilterConfig::gravity_level, off by default): the
-// fixes' heights see the levelling only as a height error growing over the distance driven, and
-// not at all across a few metres of rows (roll), while a 16-beam odometry in narrow rows tilts
-// by tenths of a degree within seconds (vineyard, seed 7: lio 0.2-0.9 deg off in roll and 0.2-
-// 0.9 deg in pitch, its track sinking 0.43 m over 80 m, its registrations claiming hundredths).
-// Gravity sees the tilt directly: over a window the odometry's specific force, turned into its
-// frame, less its velocity change, is g e_z turned by the frame's tilt (fusion/gravity_level.h),
-// for any motion. Its errors: the accelerometer's white noise, the ends' velocity error and the
-// horizontal bias, which the static calibration took for tilt (W is off level by -b / g turned
-// by the calibration's heading) and which turns with the body: two states (body x, y),
-// correlated with the levelling from the start, told apart from it when the heading changes.
-// A window past the gate is held out until the next confirms it (as the heading's); the
-// levelling's drift noise is scaled by what the windows see of it (covariance matching), a
+// rests on the static calibration's bias; config.h has the figures.
+// Accelerometer levelling (UpdateLevel, GnssFilterConfig::gravity_level; the odometry's Config
+// turns it on): the fixes' heights see the levelling only as a height error growing over the
+// distance driven, and hardly at all across a few metres of rows (roll), while a 16-beam
+// odometry in narrow rows tilts by tenths of a degree within seconds (vineyard, seed 7: lio
+// 0.2-0.9 deg off in roll and pitch, its track sinking 0.43 m over 80 m, its registrations
+// claiming hundredths). Gravity sees the tilt directly: over a window, the odometry's specific
+// force turned into its frame against the second difference of its positions is g e_z turned by
+// the frame's tilt, for any motion (fusion/gravity_level.h; windows that turn are dropped, where
+// a time offset would read as tilt). Its errors: the accelerometer's white noise, the positions'
+// error and the horizontal bias, which the static calibration took for tilt (W is off level by
+// -b / g turned by the calibration's heading) and which turns with the body: two states (body
+// x, y), correlated with the levelling from the start, told apart from it when the heading
+// changes. A window past the gate is held out until the next confirms it (as the heading's);
+// the levelling's drift noise is scaled by what the windows see of it (covariance matching), a
 // scale no receiver error can raise, since the windows know nothing of GNSS.
 #pragma once
 

@@ -40,7 +40,7 @@ void Odometry::Impl::AddImu(const ImuSample& s) {
     // calibration's bias, not the observer's: the observer's takes the odometry's tilt in
     // (Eq. 13's b_a follows the position error), which is what the window measures.
     level_window_.Add(
-        s.t_s - prev_imu_t_s, live_.q_world_body.toRotationMatrix(),
+        s.t_s, s.t_s - prev_imu_t_s, live_.q_world_body.toRotationMatrix(),
         live_prev_.accel_body_mps2 + observer_.accel_bias_mps2 - calibration_.accel_bias_mps2);
   }
   if (pending_scan_ && s.t_s >= pending_end_s_) {

@@ -90,7 +90,8 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   filter_T_world_enu0_ = alignment_.T_world_enu();
   if (fc.gravity_level) {
     filter_.StartLevel(calibration_.q_world_body.toRotationMatrix(), pre_filter_tilt_var_);
-    level_window_.Start(t_end, observer_.nav.v_world_body);
+    level_window_.Start(t_end, observer_.nav.p_world_body,
+                        glio::HeadingRad(observer_.nav.q_world_body.toRotationMatrix()));
   }
   if (!fc.gyro_heading || !gyro_.started()) return;
   gyro_t_s_ = t_end;
@@ -102,21 +103,29 @@ void Odometry::Impl::UpdateGravityLevel(double t_end,
                                         bool faulty,
                                         const Eigen::Vector3d& sensor_odom) {
   if (!filter_.config().gravity_level) return;
-  const Eigen::Vector3d& v = observer_.nav.v_world_body;
+  const Eigen::Vector3d& p = observer_.nav.p_world_body;
+  const double heading = glio::HeadingRad(observer_.nav.q_world_body.toRotationMatrix());
   if (faulty) {
     // A gap, an out-of-order message or an implausible IMU in the sweep: the window's integral
-    // or its end velocity is not to be trusted.
-    level_window_.Start(t_end, v);
+    // or its positions are not to be trusted.
+    level_window_.Start(t_end, p, heading);
     return;
   }
-  // The odometry's velocity error at each end of a window (1-sigma): an assumption, 0.01 m/s,
-  // five times the 2 mm a registration is off by over its 0.1 s sweep, which the observer's
-  // velocity branch (Eq. 13, gamma4) follows; over a 5 s window it is 0.017 deg of tilt.
-  constexpr double kVelocitySigmaMps = 0.01;
-  const double noise = config_.imu.accel_noise_density_ug_rthz * 1e-6 * config_.imu.gravity_mps2;
+  LevelWindowConfig wc;
+  wc.window_s = config_.gnss.level_window_s;
+  wc.gravity_mps2 = config_.imu.gravity_mps2;
+  wc.accel_noise_density_mps2_rthz =
+      config_.imu.accel_noise_density_ug_rthz * 1e-6 * config_.imu.gravity_mps2;
+  // The odometry's position error at each of a window's three times (1-sigma), what its second
+  // difference does not cancel of the drift: an assumption, 5 mm, a few times the 1-2 mm a
+  // registration claims (config.h, registration_drift_floor_m); over a 5 s window 0.011 deg.
+  wc.position_sigma_m = 0.005;
+  // The largest turn over a window: 5 deg, over 5 s at 1 m/s a centripetal 0.017 m/s^2, whose
+  // change a 0.1 s offset turns into 0.02 mrad (gravity_level.h). Straight rows and the
+  // headland's ends are windows; the U-turns are not.
+  wc.max_turn_rad = 5.0 * glio::units::kDegToRad;
   LevelSample sample;
-  if (level_window_.Finish(t_end, v, config_.gnss.level_window_s, config_.imu.gravity_mps2, noise,
-                           kVelocitySigmaMps, &sample)) {
+  if (level_window_.Finish(t_end, p, heading, wc, &sample)) {
     filter_.UpdateLevel(sample, sensor_odom);
   }
   gnss_counts_.level_updates = filter_.level_updates();
