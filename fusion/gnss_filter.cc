@@ -544,7 +544,12 @@ bool GnssFilter::UpdateLevel(const LevelSample& sample, const Eigen::Vector3d& p
     S_used = H * P_ * H.transpose() + R;
     ++level_drifts_;
   }
-  const Eigen::Matrix<double, kN, 2> K = P_ * H.transpose() * S_used.inverse();
+  Eigen::Matrix<double, kN, 2> K = P_ * H.transpose() * S_used.inverse();
+  // The track's rotation D is a consider state here, as for the fixes: its roll and pitch turn
+  // the attitude by (I - Rbar) d, which flips with the heading as the bias's R b / g does, and
+  // along rows nothing else sees the roll, so the windows would put the bias's flip into a
+  // 1 deg prior (field, seed 2: the track's roll to 1.56 deg, rotation ATE 0.16 -> 0.67 deg).
+  K.middleRows<3>(kPsiE).setZero();
   Correct<2>(K, H, R, y);
   mark();
   ++level_updates_;
