@@ -121,7 +121,7 @@ void Odometry::Impl::UpdateGravityLevel(double t_end,
   // registration claims (config.h, registration_drift_floor_m); over a 5 s window 0.011 deg.
   wc.position_sigma_m = 0.005;
   // The largest turn over a window: 5 deg, over 5 s at 1 m/s a centripetal 0.017 m/s^2, whose
-  // change a 0.1 s offset turns into 0.02 mrad (gravity_level.h). Straight rows and the
+  // change a 0.1 s offset turns into at most 0.07 mrad (gravity_level.h). Straight rows and the
   // headland's ends are windows; the U-turns are not.
   wc.max_turn_rad = 5.0 * glio::units::kDegToRad;
   LevelSample sample;
