@@ -508,8 +508,8 @@ bool GnssFilter::UpdateLevel(const LevelSample& sample, const Eigen::Vector3d& p
     level_post_var_ = P_.block<2, 2>(kLevel, kLevel).trace();
     level_drift_var_ = 0.0;
   };
-  // Past the gate the accelerometer, whose error the model bounds (its white noise, the ends'
-  // velocity error, the bias state), and the odometry's attitude disagree by more than either
+  // Past the gate the accelerometer, whose error the model bounds (its white noise, the
+  // positions' error, the bias state), and the odometry's attitude disagree by more than either
   // admits. A window with an unflagged disturbance would say so once; the odometry frame tilting
   // by more than its registrations claim (a 16-beam scan in narrow rows: vineyard, seed 7, lio
   // 0.5 deg off in roll and pitch from the first 10 m while its covariance said hundredths) says

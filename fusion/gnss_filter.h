@@ -89,9 +89,8 @@
 // fixes' heights correct it; the output turns by it, positions and attitude. It differs from the
 // track's tilt above, which tilts the track and not the attitude.
 // Gyro heading (UpdateHeading, GnssFilterConfig::gyro_heading; the odometry's Config turns it
-// on): the fixes see
-// the track's whole rotation psi_g + psi_c + psi_e and cannot tell a heading drift of the
-// odometry (psi_c) from T_W_G's yaw (psi_g); their split follows the priors, and the
+// on): the fixes see the track's whole rotation psi_g + psi_c + psi_e and cannot tell a heading
+// drift of the odometry (psi_c) from T_W_G's yaw (psi_g); their split follows the priors, and the
 // registration's yaw covariance can be optimistic by ten times (vineyard, seed 5: lio's heading
 // missed a real 0.2 deg turn over 1.5 s as the filter started while claiming 0.02 deg, psi_g took
 // the turn, and glio's track stayed turned by 0.1 deg, 2.3x the error of GNSS alone). The gyro

@@ -59,15 +59,9 @@ struct Odometry::Impl {
   bool UsesLidar() const { return config_.mode != Mode::kGnss; }
   // The GNSS filter's gyro heading reference (gnss_fusion: filter, mode glio): only then is the
   // gyro integrated on its own.
-  bool UsesGyroHeading() const {
-    return config_.gnss.gyro_heading && config_.mode == Mode::kGlio &&
-           config_.gnss.fusion == GnssFusion::kFilter;
-  }
+  bool UsesGyroHeading() const { return config_.gnss.gyro_heading && FiltersGnss(); }
   // The GNSS filter's accelerometer levelling reference (gnss_fusion: filter, mode glio).
-  bool UsesGravityLevel() const {
-    return config_.gnss.gravity_level && config_.mode == Mode::kGlio &&
-           config_.gnss.fusion == GnssFusion::kFilter;
-  }
+  bool UsesGravityLevel() const { return config_.gnss.gravity_level && FiltersGnss(); }
   // glio with gnss_fusion: filter: GNSS corrects the output frame only (fusion/gnss_filter.h).
   bool FiltersGnss() const {
     return config_.mode == Mode::kGlio && config_.gnss.fusion == GnssFusion::kFilter;
@@ -257,11 +251,13 @@ struct Odometry::Impl {
   double gyro_yaw_ = 0.0;  // the integrated heading then
   double gyro_offset_ = 0.0;
   bool gyro_break_ = false;
-  double pre_filter_yaw_var_ = 0.0;
-  // The accelerometer's levelling windows (fusion/gravity_level.h), from the filter's start, and
-  // the roll and pitch drift the keyframes' registrations claimed before it.
+  // The roll, pitch and yaw drift variance the keyframes' registrations claimed before the
+  // filter started (seeds the levelling's and psi_c's variance).
+  Eigen::Vector3d pre_filter_drift_var_ = Eigen::Vector3d::Zero();
+  // The accelerometer's levelling windows (fusion/gravity_level.h) from the filter's start, and
+  // their constants (set there).
   LevelWindow level_window_;
-  Eigen::Vector2d pre_filter_tilt_var_ = Eigen::Vector2d::Zero();
+  LevelWindowConfig level_config_;
 
   // Registration and maps.
   VoxelMap map_;

@@ -89,14 +89,27 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   filter_.Initialize(t_end);
   filter_T_world_enu0_ = alignment_.T_world_enu();
   if (fc.gravity_level) {
-    filter_.StartLevel(calibration_.q_world_body.toRotationMatrix(), pre_filter_tilt_var_);
+    level_config_.window_s = config_.gnss.level_window_s;
+    level_config_.gravity_mps2 = config_.imu.gravity_mps2;
+    level_config_.accel_noise_density_mps2_rthz =
+        config_.imu.accel_noise_density_ug_rthz * 1e-6 * config_.imu.gravity_mps2;
+    // The odometry's position error at each of a window's three times (1-sigma), what its second
+    // difference does not cancel of the drift: an assumption, 5 mm, a few times the 1-2 mm a
+    // registration claims (config.h, registration_drift_floor_m); over a 5 s window 0.011 deg.
+    level_config_.position_sigma_m = 0.005;
+    // The largest turn over a window: 5 deg, over 5 s at 1 m/s a centripetal 0.017 m/s^2, whose
+    // change a 0.1 s offset turns into at most 0.07 mrad (gravity_level.h). Straight rows and the
+    // headland's ends are windows; the U-turns are not.
+    level_config_.max_turn_rad = 5.0 * glio::units::kDegToRad;
+    filter_.StartLevel(calibration_.q_world_body.toRotationMatrix(),
+                       pre_filter_drift_var_.head<2>());
     level_window_.Start(t_end, observer_.nav.p_world_body,
                         glio::HeadingRad(observer_.nav.q_world_body.toRotationMatrix()));
   }
   if (!fc.gyro_heading || !gyro_.started()) return;
   gyro_t_s_ = t_end;
   gyro_yaw_ = gyro_.YawAt(t_end);
-  filter_.StartGyro(t_end - gyro_start_s_, gyro_yaw_, pre_filter_yaw_var_, sensor_odom);
+  filter_.StartGyro(t_end - gyro_start_s_, gyro_yaw_, pre_filter_drift_var_.z(), sensor_odom);
 }
 
 void Odometry::Impl::UpdateGravityLevel(double t_end,
@@ -111,21 +124,8 @@ void Odometry::Impl::UpdateGravityLevel(double t_end,
     level_window_.Start(t_end, p, heading);
     return;
   }
-  LevelWindowConfig wc;
-  wc.window_s = config_.gnss.level_window_s;
-  wc.gravity_mps2 = config_.imu.gravity_mps2;
-  wc.accel_noise_density_mps2_rthz =
-      config_.imu.accel_noise_density_ug_rthz * 1e-6 * config_.imu.gravity_mps2;
-  // The odometry's position error at each of a window's three times (1-sigma), what its second
-  // difference does not cancel of the drift: an assumption, 5 mm, a few times the 1-2 mm a
-  // registration claims (config.h, registration_drift_floor_m); over a 5 s window 0.011 deg.
-  wc.position_sigma_m = 0.005;
-  // The largest turn over a window: 5 deg, over 5 s at 1 m/s a centripetal 0.017 m/s^2, whose
-  // change a 0.1 s offset turns into at most 0.07 mrad (gravity_level.h). Straight rows and the
-  // headland's ends are windows; the U-turns are not.
-  wc.max_turn_rad = 5.0 * glio::units::kDegToRad;
   LevelSample sample;
-  if (level_window_.Finish(t_end, p, heading, wc, &sample)) {
+  if (level_window_.Finish(t_end, p, heading, level_config_, &sample)) {
     filter_.UpdateLevel(sample, sensor_odom);
   }
   gnss_counts_.level_updates = filter_.level_updates();
@@ -178,10 +178,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
                                       const Eigen::Vector3d& sensor_odom,
                                       ScanRecord* rec) {
   if (!filter_.initialized()) {
-    if (drifted) {
-      pre_filter_yaw_var_ += reg_cov_(5, 5);
-      pre_filter_tilt_var_ += Eigen::Vector2d(reg_cov_(3, 3), reg_cov_(4, 4));
-    }
+    if (drifted) pre_filter_drift_var_ += reg_cov_.diagonal().tail<3>();
     AddAlignmentPairs(correction, t_prev, t_end);
     if (alignment_.has_yaw()) {
       StartGnssFilter(t_end, sensor_odom);
