@@ -91,7 +91,7 @@ void GnssFilter::Initialize(double t_s) {
   P_(kTilt, kTilt) = P_(kTilt + 1, kTilt + 1) = P_(kPsiE, kPsiE);
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
-  have_previous_ = false;
+  accepted_mark_.valid = received_mark_.valid = false;
   initialized_ = true;
 }
 
@@ -134,7 +134,7 @@ double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) 
     P_.block<kN, 3>(0, kB).setZero();
     P_.block<3, 3>(kB, kB) = stationary;
     status_ = status;
-    have_previous_ = false;
+    accepted_mark_.valid = received_mark_.valid = false;
     mean_innovation_.setZero();
     mean_cov_.setZero();
   } else {
@@ -265,6 +265,8 @@ GnssDecision GnssFilter::Update(double t_s,
   // count less, the opposite of what it calls for.
   const Eigen::Vector3d spread = y - mean_innovation_;
   Adapt(status, spread.dot((HPHt + white_raw).ldlt().solve(spread)));
+  const FixMark received = received_mark_;
+  received_mark_ = FixMark{true, t_s, z, p_odom, white.diagonal().maxCoeff()};
   if (!std::isfinite(last_nis_) || last_nis_ > config_.gate_chi2) {
     if (!rejecting_) {
       rejecting_ = true;
@@ -276,18 +278,34 @@ GnssDecision GnssFilter::Update(double t_s,
   }
   rejecting_ = false;
 
-  // Displacement test against the previous accepted fix of this status: the fix's displacement
-  // against the odometry's, both carried into the GNSS-aligned frame by the current state.
+  // Displacement test: the fix's displacement against the odometry's, both carried into the
+  // GNSS-aligned frame by the current state, since the previous accepted fix of this status (a
+  // jump) and since the previous one received, if that was rejected. A fault that keeps a
+  // float's decimetre errors under a `fixed` status (a wrong integer fix over a float solution)
+  // changes by decimetres from fix to fix against the few centimetres the status claims; it is
+  // rejected while its innovation is large, and as the error wanders one fix can fall inside
+  // the innovation gate, where the state's uncertainty after a float stretch is decimetres
+  // (false_fix, seed 4: one such fix at 46.8 s, 0.34 m high, was taken into the levelling's
+  // 2 mrad prior over a 46 m lever and tilted the track by 0.3 deg, glio 0.247 m). Against the
+  // rejected fix 0.1 s before it, its 0.3 m change is what the status calls impossible (0.109 m
+  // with this test: the stream's fixes that happen to agree with the one before still pass). The
+  // cost: the first honest fix after a rejected one that differs from it by a jump waits for the
+  // next.
   const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * CorrectionRotation() * TrackRotation();
-  if (have_previous_ && t_s - prev_t_s_ <= config_.displacement_window_s) {
-    const double phi = std::exp(-(t_s - prev_t_s_) / config_.bias_tau_s[s]);
+  const auto consistent = [&](const FixMark& since) {
+    if (!since.valid || t_s - since.t_s > config_.displacement_window_s) return true;
+    const double phi = std::exp(-(t_s - since.t_s) / config_.bias_tau_s[s]);
     const Eigen::Matrix3d bias_change =
         2.0 * (1.0 - phi) * config_.bias_fraction * AxisVariance(sigma_m);
-    const Eigen::Matrix3d D = white + Eigen::Matrix3d::Identity() * prev_white_var_ + bias_change;
-    const Eigen::Vector3d d = (z - prev_z_) - M * (p_odom - prev_p_odom_);
+    const Eigen::Matrix3d D = white + Eigen::Matrix3d::Identity() * since.white_var + bias_change;
+    const Eigen::Vector3d d = (z - since.z) - M * (p_odom - since.p_odom);
     const double chi2 = d.dot(D.ldlt().solve(d));
-    if (!std::isfinite(chi2) || chi2 > config_.gate_chi2)
-      return GnssDecision::kRejectedDisplacement;
+    return std::isfinite(chi2) && chi2 <= config_.gate_chi2;
+  };
+  const bool received_rejected =
+      received.valid && !(accepted_mark_.valid && accepted_mark_.t_s == received.t_s);
+  if (!consistent(accepted_mark_) || (received_rejected && !consistent(received))) {
+    return GnssDecision::kRejectedDisplacement;
   }
 
   // Only a fix both gates accepted teaches the drift scales: a fault (a false fix, a multipath
@@ -304,11 +322,7 @@ GnssDecision GnssFilter::Update(double t_s,
   K.middleRows<3>(kPsiE).setZero();
   Correct<3>(K, H, white, y);
 
-  have_previous_ = true;
-  prev_t_s_ = t_s;
-  prev_z_ = z;
-  prev_p_odom_ = p_odom;
-  prev_white_var_ = white.diagonal().maxCoeff();
+  accepted_mark_ = received_mark_;
   return GnssDecision::kAccepted;
 }
 
@@ -600,7 +614,7 @@ void GnssFilter::Realign(const Eigen::Vector3d& y) {
   P_.block<3, 3>(kTg, kTg) = alignment_prior_;
   P_.block<3, 3>(kTc, kTc) += y.squaredNorm() * Eigen::Matrix3d::Identity();
   rejecting_ = false;
-  have_previous_ = false;
+  accepted_mark_.valid = received_mark_.valid = false;
   ++realignments_;
 }
 

@@ -51,8 +51,10 @@
 // updates already use plus this constraint, and would count them twice.
 // Fault detection: the innovation chi^2 test against the prediction (3 DoF, 99.9 %), and the
 // displacement test (the sec. 2.5 rho check, generalised): the fix's displacement over the last
-// second against the odometry's, chi^2 against their white noise and the bias change. Rejected
-// fixes are counted with their reason.
+// second against the odometry's, chi^2 against their white noise and the bias change, since the
+// previous accepted fix of its status (a jump) and since the previous one received (a stream
+// whose error changes by decimetres from fix to fix under a status that claims centimetres, and
+// wanders into the innovation gate). Rejected fixes are counted with their reason.
 // Re-alignment: fixes rejected without a break for `realign_s` mean that the prediction, not the
 // receiver, is wrong: the odometry drifted more than its covariance said, or a wrong fix was
 // once accepted into T_W_G. The T_W_G correction returns to its prior and the drift covariance
@@ -413,12 +415,19 @@ class GnssFilter {
   // The covariance of mean_innovation_ for white innovations: sum of w_k^2 S_k over its fixes.
   Eigen::Matrix3d mean_cov_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d alignment_prior_ = Eigen::Matrix3d::Identity();
-  // Displacement test: the previous accepted fix of the same status.
-  bool have_previous_ = false;
-  double prev_t_s_ = 0.0;
-  Eigen::Vector3d prev_z_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d prev_p_odom_ = Eigen::Vector3d::Zero();
-  double prev_white_var_ = 0.0;
+  // Displacement test (Update): a fix of the current status, its odometry position and its
+  // white variance.
+  struct FixMark {
+    bool valid = false;
+    double t_s = 0.0;
+    Eigen::Vector3d z = Eigen::Vector3d::Zero();
+    Eigen::Vector3d p_odom = Eigen::Vector3d::Zero();
+    double white_var = 0.0;
+  };
+  // The previous accepted fix of the current status, and the previous one received (whatever
+  // the decision).
+  FixMark accepted_mark_;
+  FixMark received_mark_;
 };
 
 }  // namespace fusion

@@ -144,10 +144,29 @@ TEST(GnssFilter, FalseFixIsRejectedAndHonestFixesAccepted) {
   EXPECT_GE(d.rejected, 299);
   const Eigen::Vector3d p(d.t, 0.0, 0.0);
   EXPECT_LT((d.Output(p) - p).norm(), 0.02);
-  // Honest fixes again: accepted.
+  // Honest fixes again: accepted from the second on. The first is 0.3 m from the false fix
+  // received 0.1 s before it, a jump its status calls impossible (the displacement test).
   const int rejected = d.rejected;
   d.Run(5.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-  EXPECT_EQ(d.rejected, rejected);
+  EXPECT_EQ(d.rejected, rejected + 1);
+  EXPECT_LT((d.Output(Eigen::Vector3d(d.t, 0.0, 0.0)) - Eigen::Vector3d(d.t, 0.0, 0.0)).norm(),
+            0.02);
+}
+
+TEST(GnssFilter, AFixedStreamThatJumpsFromFixToFixIsNotTaken) {
+  // Fixes reported `fixed` (2 cm) that alternate 0.3 m in height from one to the next, from the
+  // start, where the alignment's prior (1 m) lets the first in: a float's errors under a fixed
+  // status. The second fails the innovation gate, and each after it is 0.3 m from the rejected
+  // one before it, whatever its innovation: none but the first is taken.
+  Drive d;
+  d.Run(
+      10.0, kPerfectOdometry,
+      [](double t, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+        return p + Eigen::Vector3d(0.0, 0.0, std::lround(t * 10.0) % 2 == 0 ? 0.3 : 0.0);
+      },
+      GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.accepted, 1);
+  EXPECT_EQ(d.rejected, 99);
 }
 
 TEST(GnssFilter, AdaptiveInflationGrowsWithInconsistentFixesAndRelaxes) {
