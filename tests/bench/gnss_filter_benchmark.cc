@@ -61,8 +61,7 @@ void BM_GnssFilterFix(benchmark::State& state) {
     // A keyframe every metre keeps the state's uncertainty where a drive has it.
     if (std::fmod(t + 1e-6, 1.0) < 0.1) f.AddDrift(KeyframeDrift(), p);
   }
-  state.counters["accepted"] =
-      benchmark::Counter(accepted, benchmark::Counter::kAvgIterations);
+  state.counters["accepted"] = benchmark::Counter(accepted, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_GnssFilterFix);
 
