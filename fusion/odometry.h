@@ -179,6 +179,13 @@ struct GnssFixDecision {
   bool accepted() const { return outcome == GnssOutcome::kAccepted; }
 };
 
+// The GNSS filter's settings (fusion/gnss_filter.h) that follow from the configuration: its
+// gnss_* keys and the IMU's error model behind the gyro heading and the levelling, the
+// references on as the keys set them. The odometry runs the filter in glio with gnss_fusion:
+// filter only, and sets the alignment's priors from the first fixes it aligned (the defaults
+// here).
+GnssFilterConfig GnssFilterConfigOf(const Config& config);
+
 class Odometry {
  public:
   // Throws std::invalid_argument naming the key if Validate(config) finds an error.

@@ -51,40 +51,45 @@ bool Odometry::Impl::DeadReckonAntenna(const AcceptedFix& f,
   return true;
 }
 
-void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor_odom) {
-  // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
-  // over the track length (a lateral error sigma at each end of the baseline).
+GnssFilterConfig GnssFilterConfigOf(const Config& config) {
   GnssFilterConfig fc;
-  fc.bias_tau_s = {1.0, config_.gnss.bias_tau_single_s, config_.gnss.bias_tau_float_s,
-                   config_.gnss.bias_tau_fixed_s};
-  fc.bias_fraction = config_.gnss.bias_fraction;
-  fc.latency_sigma_s = config_.gnss.latency_sigma_s;
-  fc.gate_chi2 = config_.gnss.gate_chi2;
-  fc.adaptive_window = config_.gnss.adaptive_window;
-  fc.realign_s = config_.gnss.realign_s;
-  fc.drift_scale_max = config_.gnss.drift_scale_max;
-  fc.drift_scale_vertical_max = config_.gnss.drift_scale_vertical_max;
-  fc.alignment_sigma_m = alignment_.sigma_m();
-  fc.alignment_sigma_rad =
-      std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
-  fc.odometry_yaw_sigma_rad = config_.gnss.odometry_yaw_sigma_deg * glio::units::kPi / 180.0;
+  fc.bias_tau_s = {1.0, config.gnss.bias_tau_single_s, config.gnss.bias_tau_float_s,
+                   config.gnss.bias_tau_fixed_s};
+  fc.bias_fraction = config.gnss.bias_fraction;
+  fc.latency_sigma_s = config.gnss.latency_sigma_s;
+  fc.gate_chi2 = config.gnss.gate_chi2;
+  fc.adaptive_window = config.gnss.adaptive_window;
+  fc.realign_s = config.gnss.realign_s;
+  fc.drift_scale_max = config.gnss.drift_scale_max;
+  fc.drift_scale_vertical_max = config.gnss.drift_scale_vertical_max;
+  fc.odometry_yaw_sigma_rad = config.gnss.odometry_yaw_sigma_deg * glio::units::kPi / 180.0;
   // The gyro's z axis (imu.gyro_*). Its bias after the static calibration is the mean of
   // calibration_s of white rate noise, N / sqrt(T), plus the in-run instability B it can wander
   // by. The in-run drift as a random walk whose Allan deviation K sqrt(tau / 3) reaches B at
   // tau = 100 s (an assumption: the flicker floor of an industrial MEMS gyro lies at 10^2-10^3 s
   // of averaging, e.g. the MTi-630 data sheet's Allan curve; the walk overstates the drift beyond).
   constexpr double kBiasInstabilityTauS = 100.0;
-  const double n = config_.imu.gyro_noise_density_dps_rthz * glio::units::kDegToRad;
-  const double b = config_.imu.gyro_bias_instability_dph * glio::units::kDegToRad / 3600.0;
-  fc.gyro_heading = UsesGyroHeading();
+  const double n = config.imu.gyro_noise_density_dps_rthz * glio::units::kDegToRad;
+  const double b = config.imu.gyro_bias_instability_dph * glio::units::kDegToRad / 3600.0;
+  fc.gyro_heading = config.gnss.gyro_heading;
   fc.gyro_noise_density_radps_rthz = n;
-  fc.gyro_bias_sigma_radps = std::sqrt(n * n / config_.imu.calibration_s + b * b);
+  fc.gyro_bias_sigma_radps = std::sqrt(n * n / config.imu.calibration_s + b * b);
   fc.gyro_bias_walk_radps2_rthz = b * std::sqrt(3.0 / kBiasInstabilityTauS);
-  fc.gyro_scale_sigma = config_.imu.gyro_scale_error_ppm * 1e-6;
-  fc.gravity_level = UsesGravityLevel();
-  fc.gravity_mps2 = config_.imu.gravity_mps2;
-  fc.level_scale_max = config_.gnss.level_scale_max;
-  fc.accel_bias_sigma_mps2 = config_.imu.accel_bias_sigma_mg * 1e-3 * config_.imu.gravity_mps2;
+  fc.gyro_scale_sigma = config.imu.gyro_scale_error_ppm * 1e-6;
+  fc.gravity_level = config.gnss.gravity_level;
+  fc.gravity_mps2 = config.imu.gravity_mps2;
+  fc.level_scale_max = config.gnss.level_scale_max;
+  fc.accel_bias_sigma_mps2 = config.imu.accel_bias_sigma_mg * 1e-3 * config.imu.gravity_mps2;
+  return fc;
+}
+
+void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor_odom) {
+  // The first T_W_G from the tracks; its uncertainty is that of the fixes it came from, the yaw
+  // over the track length (a lateral error sigma at each end of the baseline).
+  GnssFilterConfig fc = GnssFilterConfigOf(config_);
+  fc.alignment_sigma_m = alignment_.sigma_m();
+  fc.alignment_sigma_rad =
+      std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
   filter_T_world_enu0_ = alignment_.T_world_enu();

@@ -11,22 +11,14 @@
 
 #include "common/units.h"
 #include "fusion/gnss_filter.h"
+#include "fusion/odometry.h"
 
 namespace {
 
-// The filter with the odometry's default references on (fusion/config.h figures: MTi-630
-// gyro and accelerometer, 2 mg horizontal bias), started at t = 0.
+// The filter as the odometry starts it with its default configuration (fusion/config.h: the
+// gyro heading and the levelling on, MTi-630 gyro and accelerometer), at t = 0.
 fusion::GnssFilter StartedFilter() {
-  fusion::GnssFilterConfig c;
-  c.gyro_heading = true;
-  c.gyro_noise_density_radps_rthz = 0.007 * glio::units::kDegToRad;
-  c.gyro_bias_sigma_radps = 0.005 * glio::units::kDegToRad;
-  c.gyro_bias_walk_radps2_rthz = 1e-6;
-  c.gyro_scale_sigma = 1e-3;
-  c.gravity_level = true;
-  c.accel_bias_sigma_mps2 = 2e-3 * c.gravity_mps2;
-  c.level_scale_max = 1000.0;
-  fusion::GnssFilter f(c);
+  fusion::GnssFilter f(fusion::GnssFilterConfigOf(fusion::Config{}));
   f.Initialize(0.0);
   f.StartGyro(3.0, 0.0, 1e-8, Eigen::Vector3d::Zero());
   f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());

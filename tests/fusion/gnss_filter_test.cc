@@ -149,8 +149,8 @@ TEST(GnssFilter, FalseFixIsRejectedAndHonestFixesAccepted) {
   const int rejected = d.rejected;
   d.Run(5.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
   EXPECT_EQ(d.rejected, rejected + 1);
-  EXPECT_LT((d.Output(Eigen::Vector3d(d.t, 0.0, 0.0)) - Eigen::Vector3d(d.t, 0.0, 0.0)).norm(),
-            0.02);
+  const Eigen::Vector3d q(d.t, 0.0, 0.0);
+  EXPECT_LT((d.Output(q) - q).norm(), 0.02);
 }
 
 TEST(GnssFilter, AFixedStreamThatJumpsFromFixToFixIsNotTaken) {
