@@ -89,6 +89,7 @@ void Odometry::Impl::FilterScan(const PointCloud& cloud, ScanRecord* rec) {
     ++kept;
     subsampler.Offer(static_cast<std::uint32_t>(i), p, by_ring ? cloud.ring[i] : 0);
   }
+  subsampler.Finish();
   if (nan_points > 0) {
     rec->faults |= kFaultNanPoints;
     ++faults_.scans_with_nan;
@@ -129,6 +130,7 @@ void Odometry::Impl::SubsampleForRegistration(const Eigen::Isometry3d& T_prior, 
                              &scratch_.idx_reg);
   for (std::size_t k = 0; k < deskewed_world_.size(); ++k)
     subsampler.Offer(static_cast<std::uint32_t>(k), deskewed_world_[k], 0);
+  subsampler.Finish();
   scratch_.source_world.resize(scratch_.idx_reg.size());
   for (std::size_t k = 0; k < scratch_.idx_reg.size(); ++k)
     scratch_.source_world[k] = deskewed_world_[scratch_.idx_reg[k]];

@@ -34,11 +34,22 @@ void VoxelSet::Grow() {
 VoxelSubsampler::VoxelSubsampler(double voxel_size_m,
                                  VoxelSet* set,
                                  std::vector<std::uint32_t>* indices_out)
-    : inv_(static_cast<float>(1.0 / voxel_size_m)), set_(set), indices_out_(indices_out) {
+    : inv_(static_cast<float>(1.0 / voxel_size_m)),
+      set_(set),
+      indices_out_(indices_out),
+      candidates_(&set->candidates()) {
   // Expect about as many voxels as the last call kept (steady state: no growth, no allocation).
   set->Reset(std::max<std::size_t>(indices_out->size(), 1024));
   indices_out->clear();
   std::fill(last_key_, last_key_ + kRingSlots, ~0ull);
+}
+
+void VoxelSubsampler::Finish() {
+  for (std::size_t k = 0; k < count_; ++k) {
+    const VoxelSet::Candidate& c = (*candidates_)[k];
+    if (set_->Insert(c.key)) indices_out_->push_back(c.index);
+  }
+  count_ = 0;
 }
 
 void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
@@ -53,6 +64,7 @@ void VoxelSubsample(const std::vector<Eigen::Vector3f>& points,
   } else {
     for (std::uint32_t i : indices_in) subsampler.Offer(i, points[i], 0);
   }
+  subsampler.Finish();
 }
 
 VoxelMap::VoxelMap(double voxel_size_m, int max_points_per_voxel)

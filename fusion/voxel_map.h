@@ -56,12 +56,21 @@ class VoxelSet {
   }
   std::size_t size() const { return used_.size(); }
 
+  // A voxel a VoxelSubsampler still has to probe, and the point it would keep. The set holds the
+  // subsampler's list of them, so a set reused across scans allocates it once.
+  struct Candidate {
+    std::uint64_t key;
+    std::uint32_t index;
+  };
+  std::vector<Candidate>& candidates() { return candidates_; }
+
  private:
   void Grow();
   static constexpr std::uint64_t kEmpty = ~0ull;
   std::vector<std::uint64_t> table_;
   std::vector<std::uint32_t> used_;
   std::uint64_t mask_ = 0;
+  std::vector<Candidate> candidates_;
 };
 
 // VoxelSubsample one point at a time, for a caller that selects the candidates in its own loop
@@ -71,17 +80,29 @@ class VoxelSubsampler {
  public:
   // Resets `set` and `indices_out` (sized as in the last use: no allocation in steady state).
   VoxelSubsampler(double voxel_size_m, VoxelSet* set, std::vector<std::uint32_t>* indices_out);
+  // Finish() if the caller did not.
+  ~VoxelSubsampler() { Finish(); }
+  VoxelSubsampler(const VoxelSubsampler&) = delete;
+  VoxelSubsampler& operator=(const VoxelSubsampler&) = delete;
 
   // Offers point i of ring `ring` (0 without rings): kept if the first of its voxel.
+  // Consecutive points of a ring (or of the input) mostly share a voxel: a point in the voxel its
+  // ring just had is dropped without probing the set. Whether a point's voxel changed follows the
+  // scene, not a pattern a branch predictor learns, so it decides by arithmetic whether the
+  // candidate list grows, and the set is probed in Finish, over the list, in offer order (the
+  // kept points are the same).
   void Offer(std::uint32_t i, const Eigen::Vector3f& p, std::uint16_t ring) {
     const std::uint64_t key =
         PackVoxel(FastFloor(p.x() * inv_), FastFloor(p.y() * inv_), FastFloor(p.z() * inv_));
-    // Consecutive points of a ring (or of the input) mostly share a voxel: skip the probe.
     std::uint64_t& last = last_key_[ring % kRingSlots];
-    if (key == last) return;
+    const bool fresh = key != last;
     last = key;
-    if (set_->Insert(key)) indices_out_->push_back(i);
+    if (count_ == candidates_->size()) candidates_->resize(2 * count_ + 1024);
+    (*candidates_)[count_] = {key, i};
+    count_ += fresh ? 1 : 0;
   }
+  // Probes the set for the candidates; indices_out is complete after it.
+  void Finish();
 
  private:
   // Last voxel per ring (rings beyond the table share entries: still exact, only fewer skips).
@@ -89,6 +110,8 @@ class VoxelSubsampler {
   float inv_;
   VoxelSet* set_;
   std::vector<std::uint32_t>* indices_out_;
+  std::vector<VoxelSet::Candidate>* candidates_;
+  std::size_t count_ = 0;
   std::uint64_t last_key_[kRingSlots];
 };
 

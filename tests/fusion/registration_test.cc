@@ -1,9 +1,13 @@
-// Tests fusion/registration and fusion/voxel_map: voxel-hash nearest neighbour equals brute
-// force, ICP recovers a known transform between two synthetic scans of cylinders + ground, and
-// tau follows Eqs. (11)-(12).
+// Tests fusion/registration and fusion/voxel_map: voxel subsampling keeps the first point of each
+// voxel, voxel-hash nearest neighbour equals brute force, ICP recovers a known transform between
+// two synthetic scans of cylinders + ground, and tau follows Eqs. (11)-(12).
 #include "fusion/registration.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <tuple>
 
 #include "tests/fusion/synthetic.h"
 
@@ -42,6 +46,44 @@ std::vector<Eigen::Vector3f> UniformPoints(worlds::Rng& rng, int n, const Eigen:
            << got_d2 << ") instead of " << expected.transpose() << " (" << expected_d2 << ")";
   }
   return ::testing::AssertionSuccess();
+}
+
+// KISS-ICP's subsampling keeps the first point of each voxel, in input order, whatever the rings
+// say (the ring shortcut only skips probes) and however often a set is reused (the candidate list
+// and the table grow past their first sizes).
+TEST(VoxelSubsample, KeepsTheFirstPointOfEachVoxelInOrder) {
+  worlds::Rng rng(11);
+  VoxelSet set;  // one set for every call, as the odometry's scratch
+  for (int n : {50, 3000, 40000}) {
+    // Runs of nearby points on 16 interleaved rings, so the ring shortcut fires.
+    std::vector<Eigen::Vector3f> points;
+    std::vector<std::uint16_t> rings;
+    Eigen::Vector3f walk[16];
+    for (auto& w : walk) w = UniformPoint(rng, {20.0, 20.0, 3.0});
+    for (int i = 0; i < n; ++i) {
+      const int r = i % 16;
+      walk[r] += UniformPoint(rng, {0.08, 0.08, 0.02});
+      points.push_back(walk[r]);
+      rings.push_back(static_cast<std::uint16_t>(r));
+    }
+    std::vector<std::uint32_t> all;
+    for (int i = 0; i < n; i += (i % 7 == 3) ? 2 : 1) all.push_back(static_cast<std::uint32_t>(i));
+    const double v = 0.25;
+    std::vector<std::uint32_t> expected;
+    std::set<std::tuple<int, int, int>> seen;
+    for (std::uint32_t i : all) {
+      const Eigen::Vector3f& p = points[i];
+      const auto cell = std::make_tuple(static_cast<int>(std::floor(p.x() / v)),
+                                        static_cast<int>(std::floor(p.y() / v)),
+                                        static_cast<int>(std::floor(p.z() / v)));
+      if (seen.insert(cell).second) expected.push_back(i);
+    }
+    std::vector<std::uint32_t> kept, kept_by_ring;
+    VoxelSubsample(points, all, v, &set, &kept);
+    VoxelSubsample(points, all, v, &set, &kept_by_ring, &rings);
+    EXPECT_EQ(kept, expected) << n << " points";
+    EXPECT_EQ(kept_by_ring, expected) << n << " points, by ring";
+  }
 }
 
 TEST(VoxelMap, NearestEqualsBruteForce) {
