@@ -2,6 +2,7 @@
 #include "harness/realism_ablation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -70,27 +71,43 @@ void WritePicture(const std::vector<AblationRow>& rows,
   reports::Canvas c(width, 760);
   reports::TextStyle t;
   t.scale = 3.0;
-  c.DrawText(40, 20, "Effect ablation: " + title + " (ATE RMSE per mode, mean over seeds)", t);
-  double top = 0.0;
-  for (const AblationRow& r : rows) top = std::max(top, r.ate_trans_rmse_m);
-  top = top > 0.0 ? 1.15 * top : 1.0;
+  c.DrawText(40, 20,
+             "Effect ablation: " + title + " (ATE RMSE per mode, mean over seeds; log scale)", t);
+  // A log axis by decades: one mode that fails (metres) and one that holds (millimetres) are
+  // both readable in one picture (field, seed 1: 0.005 to 12.8 m).
+  double lo = 0.0, hi = 0.0;
+  for (const AblationRow& r : rows) {
+    if (!(r.ate_trans_rmse_m > 0.0) || !std::isfinite(r.ate_trans_rmse_m)) continue;
+    lo = lo > 0.0 ? std::min(lo, r.ate_trans_rmse_m) : r.ate_trans_rmse_m;
+    hi = std::max(hi, r.ate_trans_rmse_m);
+  }
+  const int dec_lo = lo > 0.0 ? static_cast<int>(std::floor(std::log10(lo))) : -3;
+  const int dec_hi =
+      std::max(dec_lo + 1, hi > 0.0 ? static_cast<int>(std::ceil(std::log10(hi))) : 0);
   const double x0 = 110, y0 = 110, y1 = 600;
+  const auto y_of = [&](double v) {
+    const double d = v > 0.0 && std::isfinite(v) ? std::log10(v) : dec_lo;
+    const double f = std::clamp((d - dec_lo) / (dec_hi - dec_lo), 0.0, 1.0);
+    return y1 - (y1 - y0) * f;
+  };
   c.StrokeRect(x0, y0, width - 40, y1, reports::palette::kGrey, 1.5);
   reports::TextStyle s;
   s.scale = 1.7;
   s.color = reports::palette::kGrey;
-  for (int k = 0; k <= 5; ++k) {
-    const double v = top * k / 5.0;
-    const double y = y1 - (y1 - y0) * k / 5.0;
+  for (int k = dec_lo; k <= dec_hi; ++k) {
+    const double v = std::pow(10.0, k);
+    const double y = y_of(v);
     c.DrawLine({x0, y}, {x0 - 8, y}, reports::palette::kGrey, 1.5);
-    c.DrawText(8, y - 8, FormatNumber(v, 3) + " m", s);
+    if (k > dec_lo && k < dec_hi)
+      c.DrawLine({x0, y}, {width - 40.0, y}, reports::palette::kLightGrey, 1.0);
+    c.DrawText(8, y - 8, FormatNumber(v, std::max(0, -k)) + " m", s);
   }
   for (std::size_t vi = 0; vi < variants.size(); ++vi) {
     const double gx = x0 + 20 + static_cast<double>(vi * group_w);
     for (std::size_t mi = 0; mi < modes.size(); ++mi) {
       for (const AblationRow& r : rows) {
         if (r.variant != variants[vi] || r.mode != modes[mi]) continue;
-        const double h = (y1 - y0) * r.ate_trans_rmse_m / top;
+        const double h = y1 - y_of(r.ate_trans_rmse_m);
         const reports::Color col = reports::ModeColor(r.mode, static_cast<int>(mi));
         c.FillRect(gx + static_cast<double>(mi * bar_w), y1 - h,
                    gx + static_cast<double>((mi + 1) * bar_w) - 3, y1, col);
@@ -115,7 +132,8 @@ void WritePicture(const std::vector<AblationRow>& rows,
   reports::TextStyle note;
   note.scale = 1.7;
   note.color = reports::palette::kVermillion;
-  c.DrawText(x0 + 400, 680, "R: row switches (mean > 0)", note);
+  c.DrawText(x0 + 40 + 120.0 * static_cast<double>(modes.size()), 680, "R: row switches (mean > 0)",
+             note);
   c.WritePng(path);
 }
 
