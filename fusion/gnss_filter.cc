@@ -72,6 +72,8 @@ const char* ToString(GnssDecision d) {
       return "innovation_chi2";
     case GnssDecision::kRejectedDisplacement:
       return "displacement_chi2";
+    case GnssDecision::kHeld:
+      return "held";
   }
   return "accepted";
 }
@@ -92,6 +94,7 @@ void GnssFilter::Initialize(double t_s) {
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
   accepted_mark_.valid = received_mark_.valid = false;
+  held_.valid = false;
   initialized_ = true;
 }
 
@@ -135,6 +138,7 @@ double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) 
     P_.block<3, 3>(kB, kB) = stationary;
     status_ = status;
     accepted_mark_.valid = received_mark_.valid = false;
+    DropHeld();
     mean_innovation_.setZero();
     mean_cov_.setZero();
   } else {
@@ -274,6 +278,7 @@ GnssDecision GnssFilter::Update(double t_s,
     } else if (t_s - reject_start_s_ > config_.realign_s && y.allFinite()) {
       Realign(y);
     }
+    DropHeld();
     return GnssDecision::kRejectedInnovation;
   }
   rejecting_ = false;
@@ -305,12 +310,56 @@ GnssDecision GnssFilter::Update(double t_s,
   const bool received_rejected =
       received.valid && !(accepted_mark_.valid && accepted_mark_.t_s == received.t_s);
   if (!consistent(accepted_mark_) || (received_rejected && !consistent(received))) {
+    DropHeld();
     return GnssDecision::kRejectedDisplacement;
   }
+  const HeldFix current{true, t_s, dt_s, z, p_odom, v_world, status, sigma_m, reg_cov, lever_odom};
+  // Only a fix within the displacement test's window confirms a held one (after a gap in the
+  // fixes the two are not compared).
+  if (held_.valid && t_s - held_.t_s > config_.displacement_window_s) DropHeld();
+  if (held_.valid) {
+    // The next fix confirms the held one: both are fused, in order. The held fix meets the state
+    // as it is now: its bias propagated over one fix interval, its drift the same keyframe's
+    // (both a second-order difference at 10 Hz).
+    Fuse(held_);
+    held_.valid = false;
+    ++held_confirmed_;
+  } else if (received_rejected) {
+    // A fix that passes both gates right after a rejected one is held until the next confirms
+    // it. A `fixed` stream whose error wanders by decimetres (a wrong integer fix over a float
+    // solution) is rejected fix after fix, and now and then one fix falls inside both gates where
+    // the state is uncertain after a float stretch; alone, its vertical error is read as
+    // milliradians of the levelling over the lever from where the filter started (false_fix,
+    // seed 9: one fix at 41.9 s, 0.30 m low with nis 11.8, tilted the levelling by 4.8 mrad). The
+    // next fix of such a stream is rejected again and the held one dropped; an honest fix after
+    // a rejected one waits one fix.
+    held_ = current;
+    return GnssDecision::kHeld;
+  }
+  Fuse(current);
+  accepted_mark_ = received_mark_;
+  return GnssDecision::kAccepted;
+}
+
+void GnssFilter::DropHeld() {
+  if (!held_.valid) return;
+  held_.valid = false;
+  ++held_dropped_;
+}
+
+void GnssFilter::Fuse(const HeldFix& f) {
+  const auto s = static_cast<std::size_t>(f.status);
+  const Eigen::Matrix3d white_raw =
+      (1.0 - config_.bias_fraction) * AxisVariance(f.sigma_m) + f.reg_cov;
+  const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov;
+  Eigen::Matrix<double, 3, kN> H;
+  const Eigen::Vector3d y = f.z - Predict(f.p_odom, f.lever, f.v_world, &H);
+  const Eigen::Matrix3d S = H * P_ * H.transpose() + white;
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
 
   // Only a fix both gates accepted teaches the drift scales: a fault (a false fix, a multipath
   // jump) must not turn the odometry's drift up and be followed.
-  AdaptDrift(dt_s, status, y, S);
+  AdaptDrift(f.dt_s, f.status, y, S);
 
   // Kalman update (Joseph form, valid for any gain). The track's rotation D is a consider
   // state of the fixes (Schmidt-Kalman filter: S. F. Schmidt 1966; D. Simon, Optimal State
@@ -321,9 +370,6 @@ GnssDecision GnssFilter::Update(double t_s,
   Eigen::Matrix<double, kN, 3> K = P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
   K.middleRows<3>(kPsiE).setZero();
   Correct<3>(K, H, white, y);
-
-  accepted_mark_ = received_mark_;
-  return GnssDecision::kAccepted;
 }
 
 void GnssFilter::StartGyro(double dt_s,

@@ -54,7 +54,9 @@
 // second against the odometry's, chi^2 against their white noise and the bias change, since the
 // previous accepted fix of its status (a jump) and since the previous one received (a stream
 // whose error changes by decimetres from fix to fix under a status that claims centimetres, and
-// wanders into the innovation gate). Rejected fixes are counted with their reason.
+// wanders into the innovation gate). A fix that passes both right after a rejected one is held
+// until the next fix: fused with it if that one passes too, dropped if not. Rejected fixes are
+// counted with their reason.
 // Re-alignment: fixes rejected without a break for `realign_s` mean that the prediction, not the
 // receiver, is wrong: the odometry drifted more than its covariance said, or a wrong fix was
 // once accepted into T_W_G. The T_W_G correction returns to its prior and the drift covariance
@@ -198,7 +200,9 @@ struct GnssFilterConfig {
   double level_scale_max = 1.0;
 };
 
-enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement };
+// kHeld: the fix passed both gates right after a rejected one; it is fused if the next fix of its
+// status passes them too, and dropped (counted in held_dropped()) if not (GnssFilter::Update).
+enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement, kHeld };
 const char* ToString(GnssDecision d);
 
 // What a straight window of the odometry's body track says (rad): its course minus its mean
@@ -324,6 +328,9 @@ class GnssFilter {
   Eigen::Vector2d level_rad() const { return x_.segment<2>(15); }
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
+  // Held fixes (GnssDecision::kHeld) the next fix confirmed (fused) and did not (dropped).
+  int held_confirmed() const { return held_confirmed_; }
+  int held_dropped() const { return held_dropped_; }
   int realignments() const { return realignments_; }
   int heading_updates() const { return heading_updates_; }
   int heading_drifts() const { return heading_drifts_; }
@@ -428,6 +435,24 @@ class GnssFilter {
   // the decision).
   FixMark accepted_mark_;
   FixMark received_mark_;
+  // A fix held until the next confirms it (GnssDecision::kHeld): Update's arguments.
+  struct HeldFix {
+    bool valid = false;
+    double t_s = 0.0;
+    double dt_s = 0.0;
+    Eigen::Vector3d z = Eigen::Vector3d::Zero();
+    Eigen::Vector3d p_odom = Eigen::Vector3d::Zero();
+    Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
+    GnssStatus status = GnssStatus::kNone;
+    double sigma_m = 0.0;
+    Eigen::Matrix3d reg_cov = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  };
+  void Fuse(const HeldFix& f);
+  void DropHeld();
+  HeldFix held_;
+  int held_confirmed_ = 0;
+  int held_dropped_ = 0;
 };
 
 }  // namespace fusion

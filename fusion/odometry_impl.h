@@ -289,6 +289,9 @@ struct Odometry::Impl {
   std::vector<ScanRecord> records_;
   FaultCounters faults_;
   GnssCounters gnss_counts_;
+  // The filter's held-fix counts already taken into gnss_counts_ (GnssDecision::kHeld).
+  int held_confirmed_seen_ = 0;
+  int held_dropped_seen_ = 0;
 };
 
 }  // namespace fusion

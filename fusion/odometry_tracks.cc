@@ -92,6 +92,7 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
+  held_confirmed_seen_ = held_dropped_seen_ = 0;
   filter_T_world_enu0_ = alignment_.T_world_enu();
   if (fc.gravity_level) {
     level_config_.window_s = config_.gnss.level_window_s;
@@ -204,6 +205,18 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     gnss_counts_.realignments = filter_.realignments();
     gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
     gnss_counts_.latency_s = filter_.latency_s();
+    // A held fix is counted when the next fix decides it: fused with it (accepted), or dropped
+    // (rejected, as inconsistent with the fix after it).
+    const int confirmed = filter_.held_confirmed() - held_confirmed_seen_;
+    const int dropped = filter_.held_dropped() - held_dropped_seen_;
+    held_confirmed_seen_ = filter_.held_confirmed();
+    held_dropped_seen_ = filter_.held_dropped();
+    rec->gnss_filter_accepted += confirmed;
+    gnss_counts_.used += confirmed;
+    rec->gnss_filter_rejected += dropped;
+    gnss_counts_.rejected_displacement += dropped;
+    if (dropped > 0) rec->gnss_last_reject = GnssReject::kDisplacement;
+    if (d == GnssDecision::kHeld) continue;
     if (d == GnssDecision::kAccepted) {
       ++rec->gnss_filter_accepted;
       ++gnss_counts_.used;

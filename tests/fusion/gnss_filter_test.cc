@@ -39,6 +39,7 @@ struct Drive {
   GnssFilter filter;
   double t = 0.0;
   int accepted = 0, rejected = 0;
+  int confirmed_seen = 0, dropped_seen = 0;
 
   explicit Drive(const GnssFilterConfig& c = {}) : filter(c) { filter.Initialize(0.0); }
 
@@ -54,7 +55,12 @@ struct Drive {
       const Eigen::Vector3d truth(t, 0.0, 0.0);
       const GnssDecision d = filter.Update(
           t, gnss(t, truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), status, sigma_m, kRegCov);
-      (d == GnssDecision::kAccepted ? accepted : rejected)++;
+      // A held fix counts when the next decides it (GnssDecision::kHeld).
+      if (d != GnssDecision::kHeld) (d == GnssDecision::kAccepted ? accepted : rejected)++;
+      accepted += filter.held_confirmed() - confirmed_seen;
+      rejected += filter.held_dropped() - dropped_seen;
+      confirmed_seen = filter.held_confirmed();
+      dropped_seen = filter.held_dropped();
       if (std::fmod(t + 1e-6, 5.0) < 0.1) filter.AddDrift(drift, odom(truth));
     }
   }
@@ -167,6 +173,39 @@ TEST(GnssFilter, AFixedStreamThatJumpsFromFixToFixIsNotTaken) {
       GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
   EXPECT_EQ(d.accepted, 1);
   EXPECT_EQ(d.rejected, 99);
+}
+
+// A fix that passes both gates right after a rejected one is held: fused with the next if that
+// one passes too, dropped if not (a wrong fix's stream that wanders into the gates for one fix).
+TEST(GnssFilter, AFixAfterARejectedOneIsFusedOnlyWhenTheNextAgrees) {
+  Drive d;
+  d.Run(20.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  ASSERT_EQ(d.rejected, 0);
+  // Four fixes, by their height error: 1 m (the innovation gate), then 4 cm (the displacement
+  // test against the 1 m one before it), 4 cm (both gates pass: held), and the fourth decides.
+  const auto four = [&d](double last_dz) {
+    const double t0 = d.t;
+    return [t0, last_dz](double t, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+      const long k = std::lround((t - t0) * 10.0);
+      const double dz = k == 0 ? 1.0 : (k < 3 ? 0.04 : last_dz);
+      return p + Eigen::Vector3d(0.0, 0.0, dz);
+    };
+  };
+  d.Run(0.4, kPerfectOdometry, four(1.0), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_dropped(), 1);
+  EXPECT_EQ(d.filter.held_confirmed(), 0);
+  EXPECT_EQ(d.rejected, 4);
+  // Not fused: the 4 cm fix's status bias is untouched (a fused 4 cm fix moves it by centimetres).
+  EXPECT_LT(std::abs(d.filter.bias().z()), 0.005);
+  // Honest fixes again (the second after the 1 m one is held and the third confirms it).
+  d.Run(1.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_confirmed(), 1);
+  // The same four, with a fourth fix that agrees: the held fix and it are fused.
+  const int accepted = d.accepted;
+  d.Run(0.4, kPerfectOdometry, four(0.04), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_confirmed(), 2);
+  EXPECT_EQ(d.accepted, accepted + 2);
+  EXPECT_GT(d.filter.bias().z(), 0.01);
 }
 
 TEST(GnssFilter, AdaptiveInflationGrowsWithInconsistentFixesAndRelaxes) {
