@@ -26,7 +26,8 @@ struct ErrorRow {
   int est_lane = -1;
 };
 
-// gnss_fixes.csv columns: t,x,y,z,state,accepted (accepted: 1, 0, or empty when not offered).
+// gnss_fixes.csv columns: t,x,y,z,state,accepted (accepted: 1, 0, or empty when not offered;
+// the first mode's health check of sec. 2.1, not the GNSS filter's decision after it).
 struct GnssPoint {
   double t_s = 0.0;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // antenna fix, orchard frame
