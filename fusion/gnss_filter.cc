@@ -94,7 +94,7 @@ void GnssFilter::Initialize(double t_s) {
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
   accepted_mark_.valid = received_mark_.valid = false;
-  held_.valid = false;
+  held_.clear();
   initialized_ = true;
 }
 
@@ -150,6 +150,14 @@ double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) 
   }
   t_s_ = t_s;
   return dt;
+}
+
+Eigen::Matrix3d GnssFilter::BiasChange(double dt_s, GnssStatus status, double sigma_m) const {
+  // Of a stationary first-order Gauss-Markov process b, b(t + dt) - b(t) has the covariance
+  // 2 (1 - exp(-dt / tau)) times the stationary one.
+  const double phi =
+      std::exp(-std::max(0.0, dt_s) / config_.bias_tau_s[static_cast<std::size_t>(status)]);
+  return 2.0 * (1.0 - phi) * config_.bias_fraction * AxisVariance(sigma_m);
 }
 
 Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
@@ -299,42 +307,56 @@ GnssDecision GnssFilter::Update(double t_s,
   const Eigen::Matrix3d M = Yaw(x_(kPsiG)) * CorrectionRotation() * TrackRotation();
   const auto consistent = [&](const FixMark& since) {
     if (!since.valid || t_s - since.t_s > config_.displacement_window_s) return true;
-    const double phi = std::exp(-(t_s - since.t_s) / config_.bias_tau_s[s]);
-    const Eigen::Matrix3d bias_change =
-        2.0 * (1.0 - phi) * config_.bias_fraction * AxisVariance(sigma_m);
-    const Eigen::Matrix3d D = white + Eigen::Matrix3d::Identity() * since.white_var + bias_change;
+    const Eigen::Matrix3d D = white + Eigen::Matrix3d::Identity() * since.white_var +
+                              BiasChange(t_s - since.t_s, status, sigma_m);
     const Eigen::Vector3d d = (z - since.z) - M * (p_odom - since.p_odom);
     const double chi2 = d.dot(D.ldlt().solve(d));
     return std::isfinite(chi2) && chi2 <= config_.gate_chi2;
   };
   const bool received_rejected =
       received.valid && !(accepted_mark_.valid && accepted_mark_.t_s == received.t_s);
-  if (!consistent(accepted_mark_) || (received_rejected && !consistent(received))) {
+  // A held stream (below) is also tested against its first fix, over up to the whole window: a
+  // wrong integer fix over a float solution keeps the float's error, which changes by decimetres
+  // over a second (false_fix, seed 9: 0.28 m over 1.1 s, where fix to fix it changes by 2-3 cm),
+  // against the centimetres of the status it claims. (Without this test seed 9 had a whole second
+  // of that stream pass, 57.1-58.1 s, 0.55 m off across the row, where T_W_G's yaw left the state
+  // uncertain by 0.2 m at 50 m from the start: glio 0.036 -> 0.109 m.)
+  const bool hold_consistent = held_.empty() || consistent(hold_mark_);
+  if (!consistent(accepted_mark_) || (received_rejected && !consistent(received)) ||
+      !hold_consistent) {
     DropHeld();
     return GnssDecision::kRejectedDisplacement;
   }
-  const HeldFix current{true, t_s, dt_s, z, p_odom, v_world, status, sigma_m, reg_cov, lever_odom};
-  // Only a fix within the displacement test's window confirms a held one (after a gap in the
-  // fixes the two are not compared).
-  if (held_.valid && t_s - held_.t_s > config_.displacement_window_s) DropHeld();
-  if (held_.valid) {
-    // The next fix confirms the held one: both are fused, in order. The held fix meets the state
-    // as it is now: its bias propagated over one fix interval, its drift the same keyframe's
-    // (both a second-order difference at 10 Hz).
-    Fuse(held_);
-    held_.valid = false;
-    ++held_confirmed_;
-  } else if (received_rejected) {
-    // A fix that passes both gates right after a rejected one is held until the next confirms
-    // it. A `fixed` stream whose error wanders by decimetres (a wrong integer fix over a float
-    // solution) is rejected fix after fix, and now and then one fix falls inside both gates where
-    // the state is uncertain after a float stretch; alone, its vertical error is read as
-    // milliradians of the levelling over the lever from where the filter started (false_fix,
-    // seed 9: one fix at 41.9 s, 0.30 m low with nis 11.8, tilted the levelling by 4.8 mrad). The
-    // next fix of such a stream is rejected again and the held one dropped; an honest fix after
-    // a rejected one waits one fix.
-    held_ = current;
-    return GnssDecision::kHeld;
+  const HeldFix current{t_s, dt_s, z, p_odom, v_world, status, sigma_m, reg_cov, lever_odom};
+  // Fixes that pass both gates after a rejected one are held until their stream has passed both
+  // for one displacement window. A `fixed` stream whose error wanders by decimetres (a wrong
+  // integer fix over a float solution) is rejected fix after fix, and now and then a few fixes
+  // in a row fall inside both gates where the state is uncertain after a float stretch (10 cm in
+  // height); fused, their height error is read as milliradians of the levelling over the lever
+  // from where the filter started (false_fix, seed 9: one fix at 41.9 s, 0.30 m low with nis
+  // 11.8, tilted the levelling by 4.8 mrad; seed 4: three at 47.1-47.3 s, 0.17-0.24 m high, nis
+  // 3-14, by 3.6 mrad, glio 0.168 m). Fix to fix such a stream is consistent (its error changes
+  // by centimetres in 0.1 s), so the displacement test passes it; its innovation wanders out of
+  // the gate again within the window. An honest stream after a rejected fix waits one window and
+  // is then fused whole: the window is the displacement test's, over which a fix's consistency
+  // with the odometry is judged (a receiver at 1 Hz waits one fix).
+  if (!held_.empty() && t_s - held_.back().t_s > config_.displacement_window_s) {
+    DropHeld();  // a gap in the fixes: not one stream
+  }
+  if (!held_.empty() || received_rejected) {
+    // 1 us of slack: fix times are sums of sample periods.
+    constexpr double kSlack_s = 1e-6;
+    if (held_.empty() || t_s - held_.front().t_s < config_.displacement_window_s - kSlack_s) {
+      if (held_.empty()) hold_mark_ = received_mark_;
+      held_.push_back(current);
+      return GnssDecision::kHeld;
+    }
+    // The stream has passed for the whole window: its held fixes are fused, in order, then this
+    // one. A held fix meets the state as it is now: its bias propagated to this fix (the change
+    // since counts as its white noise, Fuse), its drift the latest keyframe's.
+    for (const HeldFix& f : held_) Fuse(f);
+    held_confirmed_ += static_cast<int>(held_.size());
+    held_.clear();
   }
   Fuse(current);
   accepted_mark_ = received_mark_;
@@ -342,16 +364,18 @@ GnssDecision GnssFilter::Update(double t_s,
 }
 
 void GnssFilter::DropHeld() {
-  if (!held_.valid) return;
-  held_.valid = false;
-  ++held_dropped_;
+  held_dropped_ += static_cast<int>(held_.size());
+  held_.clear();
 }
 
 void GnssFilter::Fuse(const HeldFix& f) {
   const auto s = static_cast<std::size_t>(f.status);
   const Eigen::Matrix3d white_raw =
       (1.0 - config_.bias_fraction) * AxisVariance(f.sigma_m) + f.reg_cov;
-  const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov;
+  // A held fix meets the bias as it is now (propagated to the latest fix): the bias's change
+  // since the fix was taken counts as white noise of it (0 for a fix fused when it arrives).
+  const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov +
+                                BiasChange(t_s_ - f.t_s, f.status, f.sigma_m);
   Eigen::Matrix<double, 3, kN> H;
   const Eigen::Vector3d y = f.z - Predict(f.p_odom, f.lever, f.v_world, &H);
   const Eigen::Matrix3d S = H * P_ * H.transpose() + white;

@@ -54,9 +54,9 @@
 // second against the odometry's, chi^2 against their white noise and the bias change, since the
 // previous accepted fix of its status (a jump) and since the previous one received (a stream
 // whose error changes by decimetres from fix to fix under a status that claims centimetres, and
-// wanders into the innovation gate). A fix that passes both right after a rejected one is held
-// until the next fix: fused with it if that one passes too, dropped if not. Rejected fixes are
-// counted with their reason.
+// wanders into the innovation gate). Fixes that pass both after a rejected one are held until
+// their stream has passed both for one displacement window: fused then, in order, dropped if one
+// fails first. Rejected fixes are counted with their reason.
 // Re-alignment: fixes rejected without a break for `realign_s` mean that the prediction, not the
 // receiver, is wrong: the odometry drifted more than its covariance said, or a wrong fix was
 // once accepted into T_W_G. The T_W_G correction returns to its prior and the drift covariance
@@ -128,6 +128,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <vector>
 
 #include "common/units.h"
 #include "fusion/gravity_level.h"
@@ -200,8 +201,10 @@ struct GnssFilterConfig {
   double level_scale_max = 1.0;
 };
 
-// kHeld: the fix passed both gates right after a rejected one; it is fused if the next fix of its
-// status passes them too, and dropped (counted in held_dropped()) if not (GnssFilter::Update).
+// kHeld: the fix passed both gates after a rejected one, less than one displacement window
+// before (GnssFilterConfig::displacement_window_s); it is fused, with the fixes held after it,
+// when its stream has passed both gates for that window, and dropped (counted in held_dropped())
+// when one fails first (GnssFilter::Update).
 enum class GnssDecision { kAccepted, kRejectedInnovation, kRejectedDisplacement, kHeld };
 const char* ToString(GnssDecision d);
 
@@ -328,7 +331,7 @@ class GnssFilter {
   Eigen::Vector2d level_rad() const { return x_.segment<2>(15); }
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
-  // Held fixes (GnssDecision::kHeld) the next fix confirmed (fused) and did not (dropped).
+  // Held fixes (GnssDecision::kHeld) their stream confirmed (fused) and did not (dropped).
   int held_confirmed() const { return held_confirmed_; }
   int held_dropped() const { return held_dropped_; }
   int realignments() const { return realignments_; }
@@ -435,9 +438,10 @@ class GnssFilter {
   // the decision).
   FixMark accepted_mark_;
   FixMark received_mark_;
-  // A fix held until the next confirms it (GnssDecision::kHeld): Update's arguments.
+  // The first held fix (GnssDecision::kHeld) of the stream being held.
+  FixMark hold_mark_;
+  // A fix held until its stream confirms it (GnssDecision::kHeld): Update's arguments.
   struct HeldFix {
-    bool valid = false;
     double t_s = 0.0;
     double dt_s = 0.0;
     Eigen::Vector3d z = Eigen::Vector3d::Zero();
@@ -449,8 +453,10 @@ class GnssFilter {
     Eigen::Vector3d lever = Eigen::Vector3d::Zero();
   };
   void Fuse(const HeldFix& f);
+  // The covariance of the status's bias change over dt_s (a fix of 1-sigma sigma_m).
+  Eigen::Matrix3d BiasChange(double dt_s, GnssStatus status, double sigma_m) const;
   void DropHeld();
-  HeldFix held_;
+  std::vector<HeldFix> held_;  // in the order received
   int held_confirmed_ = 0;
   int held_dropped_ = 0;
 };

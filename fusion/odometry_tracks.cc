@@ -205,8 +205,8 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     gnss_counts_.realignments = filter_.realignments();
     gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
     gnss_counts_.latency_s = filter_.latency_s();
-    // A held fix is counted when the next fix decides it: fused with it (accepted), or dropped
-    // (rejected, as inconsistent with the fix after it).
+    // A held fix is counted when its stream decides it: fused (accepted) when the stream has
+    // passed for one window, or dropped (rejected, as inconsistent with a fix after it).
     const int confirmed = filter_.held_confirmed() - held_confirmed_seen_;
     const int dropped = filter_.held_dropped() - held_dropped_seen_;
     held_confirmed_seen_ = filter_.held_confirmed();

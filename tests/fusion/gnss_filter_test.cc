@@ -55,7 +55,7 @@ struct Drive {
       const Eigen::Vector3d truth(t, 0.0, 0.0);
       const GnssDecision d = filter.Update(
           t, gnss(t, truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), status, sigma_m, kRegCov);
-      // A held fix counts when the next decides it (GnssDecision::kHeld).
+      // A held fix counts when its stream decides it (GnssDecision::kHeld).
       if (d != GnssDecision::kHeld) (d == GnssDecision::kAccepted ? accepted : rejected)++;
       accepted += filter.held_confirmed() - confirmed_seen;
       rejected += filter.held_dropped() - dropped_seen;
@@ -175,37 +175,70 @@ TEST(GnssFilter, AFixedStreamThatJumpsFromFixToFixIsNotTaken) {
   EXPECT_EQ(d.rejected, 99);
 }
 
-// A fix that passes both gates right after a rejected one is held: fused with the next if that
-// one passes too, dropped if not (a wrong fix's stream that wanders into the gates for one fix).
-TEST(GnssFilter, AFixAfterARejectedOneIsFusedOnlyWhenTheNextAgrees) {
+// Fixes that pass both gates after a rejected one are held: fused when their stream has passed
+// for one displacement window, dropped if it fails first (a wrong fix's stream that wanders into
+// the gates for a few fixes).
+TEST(GnssFilter, FixesAfterARejectedOneAreFusedOnlyWhenTheirStreamPassesForAWindow) {
   Drive d;
   d.Run(20.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
   ASSERT_EQ(d.rejected, 0);
-  // Four fixes, by their height error: 1 m (the innovation gate), then 4 cm (the displacement
-  // test against the 1 m one before it), 4 cm (both gates pass: held), and the fourth decides.
-  const auto four = [&d](double last_dz) {
+  // By their height error: 1 m (the innovation gate), then 4 cm (the displacement test against
+  // the 1 m one before it), then 4 cm fixes that pass both gates (held) for `passing` fixes,
+  // then 1 m again.
+  const auto burst = [&d](int passing) {
     const double t0 = d.t;
-    return [t0, last_dz](double t, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return [t0, passing](double t, const Eigen::Vector3d& p) -> Eigen::Vector3d {
       const long k = std::lround((t - t0) * 10.0);
-      const double dz = k == 0 ? 1.0 : (k < 3 ? 0.04 : last_dz);
+      const double dz = (k == 0 || k > passing + 1) ? 1.0 : 0.04;
       return p + Eigen::Vector3d(0.0, 0.0, dz);
     };
   };
-  d.Run(0.4, kPerfectOdometry, four(1.0), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-  EXPECT_EQ(d.filter.held_dropped(), 1);
+  // Three passing fixes, 0.3 s, less than the 1 s window: held, then dropped when the stream fails.
+  d.Run(0.6, kPerfectOdometry, burst(3), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_dropped(), 3);
   EXPECT_EQ(d.filter.held_confirmed(), 0);
-  EXPECT_EQ(d.rejected, 4);
-  // Not fused: the 4 cm fix's status bias is untouched (a fused 4 cm fix moves it by centimetres).
+  EXPECT_EQ(d.rejected, 6);
+  // Not fused: the status bias is untouched (fused, 4 cm fixes move it by centimetres).
   EXPECT_LT(std::abs(d.filter.bias().z()), 0.005);
-  // Honest fixes again (the second after the 1 m one is held and the third confirms it).
-  d.Run(1.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-  EXPECT_EQ(d.filter.held_confirmed(), 1);
-  // The same four, with a fourth fix that agrees: the held fix and it are fused.
+  // Honest fixes again: the first after the 1 m one jumps from it (displacement test), the next
+  // ten (one window) are held and the eleventh fuses them with it.
   const int accepted = d.accepted;
-  d.Run(0.4, kPerfectOdometry, four(0.04), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-  EXPECT_EQ(d.filter.held_confirmed(), 2);
-  EXPECT_EQ(d.accepted, accepted + 2);
+  d.Run(1.2, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_confirmed(), 10);
+  EXPECT_EQ(d.accepted, accepted + 11);
+  EXPECT_EQ(d.filter.held_dropped(), 3);
+  // A 4 cm stream that passes for longer than the window is taken whole, and moves the bias.
+  d.Run(2.0, kPerfectOdometry, burst(19), GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  EXPECT_EQ(d.filter.held_confirmed(), 20);
   EXPECT_GT(d.filter.bias().z(), 0.01);
+}
+
+// A held stream is also compared with its first fix: after a float stretch (the state uncertain
+// by decimetres) a `fixed` stream whose error creeps by 3 cm per fix passes the displacement test
+// fix to fix and the innovation gate for a dozen fixes, more than the 1 s window, but moves by
+// 0.3 m/s against the status's centimetres: it is never fused.
+TEST(GnssFilter, AHeldStreamThatCreepsFromItsFirstFixIsNeverFused) {
+  Drive d;
+  d.Run(20.0, kPerfectOdometry, kExact, GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
+  const double t0 = d.t;
+  int held = 0, displacement = 0;
+  for (int k = 0; k < 20; ++k, d.t += 0.1) {
+    const Eigen::Vector3d truth(d.t, 0.0, 0.0);
+    // 5 m (the innovation gate), then 0 (the displacement test against it), then the creep.
+    const double dz = k == 0 ? 5.0 : 0.03 * (k - 1);
+    const GnssDecision decision =
+        d.filter.Update(d.t, truth + Eigen::Vector3d(0.0, 0.0, dz), truth,
+                        Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02, kRegCov);
+    held += decision == GnssDecision::kHeld;
+    displacement += decision == GnssDecision::kRejectedDisplacement;
+    if (k == 2) {
+      EXPECT_EQ(decision, GnssDecision::kHeld) << "the creep's first fix passes both gates";
+    }
+  }
+  EXPECT_GT(d.t - t0, 1.5);
+  EXPECT_EQ(d.filter.held_confirmed(), 0);
+  EXPECT_GE(held, 4);
+  EXPECT_GE(displacement, 3);  // the hold test, not only the innovation gate, ends its holds
 }
 
 TEST(GnssFilter, AdaptiveInflationGrowsWithInconsistentFixesAndRelaxes) {
