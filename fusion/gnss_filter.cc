@@ -321,13 +321,13 @@ GnssDecision GnssFilter::Update(double t_s,
   // against the centimetres of the status it claims. (Without this test seed 9 had a whole second
   // of that stream pass, 57.1-58.1 s, 0.55 m off across the row, where T_W_G's yaw left the state
   // uncertain by 0.2 m at 50 m from the start: glio 0.036 -> 0.109 m.)
-  const bool hold_consistent = held_.empty() || consistent(hold_mark_);
+  const bool hold_consistent = held_.empty() || consistent(held_.front().mark);
   if (!consistent(accepted_mark_) || (received_rejected && !consistent(received)) ||
       !hold_consistent) {
     DropHeld();
     return GnssDecision::kRejectedDisplacement;
   }
-  const HeldFix current{t_s, dt_s, z, p_odom, v_world, status, sigma_m, reg_cov, lever_odom};
+  const HeldFix current{received_mark_, dt_s, v_world, status, sigma_m, reg_cov, lever_odom};
   // Fixes that pass both gates after a rejected one are held until their stream has passed both
   // for one displacement window. A `fixed` stream whose error wanders by decimetres (a wrong
   // integer fix over a float solution) is rejected fix after fix, and now and then a few fixes
@@ -340,14 +340,13 @@ GnssDecision GnssFilter::Update(double t_s,
   // the gate again within the window. An honest stream after a rejected fix waits one window and
   // is then fused whole: the window is the displacement test's, over which a fix's consistency
   // with the odometry is judged (a receiver at 1 Hz waits one fix).
-  if (!held_.empty() && t_s - held_.back().t_s > config_.displacement_window_s) {
+  if (!held_.empty() && t_s - held_.back().mark.t_s > config_.displacement_window_s) {
     DropHeld();  // a gap in the fixes: not one stream
   }
   if (!held_.empty() || received_rejected) {
     // 1 us of slack: fix times are sums of sample periods.
     constexpr double kSlack_s = 1e-6;
-    if (held_.empty() || t_s - held_.front().t_s < config_.displacement_window_s - kSlack_s) {
-      if (held_.empty()) hold_mark_ = received_mark_;
+    if (held_.empty() || t_s - held_.front().mark.t_s < config_.displacement_window_s - kSlack_s) {
       held_.push_back(current);
       return GnssDecision::kHeld;
     }
@@ -375,9 +374,9 @@ void GnssFilter::Fuse(const HeldFix& f) {
   // A held fix meets the bias as it is now (propagated to the latest fix): the bias's change
   // since the fix was taken counts as white noise of it (0 for a fix fused when it arrives).
   const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov +
-                                BiasChange(t_s_ - f.t_s, f.status, f.sigma_m);
+                                BiasChange(t_s_ - f.mark.t_s, f.status, f.sigma_m);
   Eigen::Matrix<double, 3, kN> H;
-  const Eigen::Vector3d y = f.z - Predict(f.p_odom, f.lever, f.v_world, &H);
+  const Eigen::Vector3d y = f.mark.z - Predict(f.mark.p_odom, f.lever, f.v_world, &H);
   const Eigen::Matrix3d S = H * P_ * H.transpose() + white;
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
 

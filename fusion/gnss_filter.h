@@ -438,14 +438,12 @@ class GnssFilter {
   // the decision).
   FixMark accepted_mark_;
   FixMark received_mark_;
-  // The first held fix (GnssDecision::kHeld) of the stream being held.
-  FixMark hold_mark_;
-  // A fix held until its stream confirms it (GnssDecision::kHeld): Update's arguments.
+  // A fix held until its stream confirms it (GnssDecision::kHeld): its mark (what the
+  // displacement test compares, the held stream's first fix included) and the rest of Update's
+  // arguments.
   struct HeldFix {
-    double t_s = 0.0;
+    FixMark mark;
     double dt_s = 0.0;
-    Eigen::Vector3d z = Eigen::Vector3d::Zero();
-    Eigen::Vector3d p_odom = Eigen::Vector3d::Zero();
     Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
     GnssStatus status = GnssStatus::kNone;
     double sigma_m = 0.0;

@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "common/units.h"
 #include "fusion/registration.h"
@@ -40,6 +42,7 @@ struct Drive {
   double t = 0.0;
   int accepted = 0, rejected = 0;
   int confirmed_seen = 0, dropped_seen = 0;
+  std::vector<GnssDecision> decisions;  // Update's, one per fix
 
   explicit Drive(const GnssFilterConfig& c = {}) : filter(c) { filter.Initialize(0.0); }
 
@@ -55,6 +58,7 @@ struct Drive {
       const Eigen::Vector3d truth(t, 0.0, 0.0);
       const GnssDecision d = filter.Update(
           t, gnss(t, truth), odom(truth), Eigen::Vector3d(1.0, 0.0, 0.0), status, sigma_m, kRegCov);
+      decisions.push_back(d);
       // A held fix counts when its stream decides it (GnssDecision::kHeld).
       if (d != GnssDecision::kHeld) (d == GnssDecision::kAccepted ? accepted : rejected)++;
       accepted += filter.held_confirmed() - confirmed_seen;
@@ -221,21 +225,22 @@ TEST(GnssFilter, AHeldStreamThatCreepsFromItsFirstFixIsNeverFused) {
   Drive d;
   d.Run(20.0, kPerfectOdometry, kExact, GnssStatus::kFloat, 0.3, Drift(0.001, 0.0));
   const double t0 = d.t;
-  int held = 0, displacement = 0;
-  for (int k = 0; k < 20; ++k, d.t += 0.1) {
-    const Eigen::Vector3d truth(d.t, 0.0, 0.0);
-    // 5 m (the innovation gate), then 0 (the displacement test against it), then the creep.
-    const double dz = k == 0 ? 5.0 : 0.03 * (k - 1);
-    const GnssDecision decision =
-        d.filter.Update(d.t, truth + Eigen::Vector3d(0.0, 0.0, dz), truth,
-                        Eigen::Vector3d(1.0, 0.0, 0.0), GnssStatus::kFixed, 0.02, kRegCov);
-    held += decision == GnssDecision::kHeld;
-    displacement += decision == GnssDecision::kRejectedDisplacement;
-    if (k == 2) {
-      EXPECT_EQ(decision, GnssDecision::kHeld) << "the creep's first fix passes both gates";
-    }
-  }
-  EXPECT_GT(d.t - t0, 1.5);
+  const std::size_t first = d.decisions.size();
+  // 5 m (the innovation gate), then 0 (the displacement test against it), then the creep.
+  d.Run(
+      2.0, kPerfectOdometry,
+      [t0](double t, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+        const long k = std::lround((t - t0) * 10.0);
+        return p + Eigen::Vector3d(0.0, 0.0, k == 0 ? 5.0 : 0.03 * static_cast<double>(k - 1));
+      },
+      GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  const std::vector<GnssDecision> creep(d.decisions.begin() + static_cast<long>(first),
+                                        d.decisions.end());
+  ASSERT_EQ(creep.size(), 20u);  // 2 s: twice the window
+  EXPECT_EQ(creep[2], GnssDecision::kHeld) << "the creep's first fix passes both gates";
+  const auto held = std::count(creep.begin(), creep.end(), GnssDecision::kHeld);
+  const auto displacement =
+      std::count(creep.begin(), creep.end(), GnssDecision::kRejectedDisplacement);
   EXPECT_EQ(d.filter.held_confirmed(), 0);
   EXPECT_GE(held, 4);
   EXPECT_GE(displacement, 3);  // the hold test, not only the innovation gate, ends its holds
