@@ -12,21 +12,6 @@
 namespace fusion {
 namespace {
 
-// Index of each block of the state.
-constexpr int kTg = 0;
-constexpr int kPsiG = 3;
-constexpr int kTc = 4;
-constexpr int kPsiC = 7;
-constexpr int kB = 8;
-constexpr int kL = 11;
-constexpr int kPsiE = 12;
-constexpr int kTilt = 13;   // (roll, pitch) of the track
-constexpr int kLevel = 15;  // (roll, pitch) of C: the odometry frame's levelling error
-constexpr int kEg = 17;     // the gyro heading's error, its residual bias and scale error
-constexpr int kBg = 18;
-constexpr int kSg = 19;
-constexpr int kBa = 20;  // the accelerometer's horizontal bias (body x, y)
-
 Eigen::Matrix3d Yaw(double psi) {
   return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
 }
@@ -93,6 +78,7 @@ void GnssFilter::Initialize(double t_s) {
   P_(kTilt, kTilt) = P_(kTilt + 1, kTilt + 1) = P_(kPsiE, kPsiE);
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
+  bias_sigma_m_.fill(0.0);
   accepted_mark_.valid = received_mark_.valid = false;
   held_.clear();
   initialized_ = true;
@@ -128,25 +114,37 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
 
 double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) {
   const double dt = std::max(0.0, t_s - t_s_);
-  const int s = static_cast<int>(status);
-  const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(sigma_m);
+  // Every status's bias runs through time, whichever status the receiver reports: each is a
+  // property of the place and the time (gnss_filter.h, the receiver's bias), so a fixed solution
+  // after a few seconds of float has the error it had before them, decayed by its correlation.
+  for (const GnssStatus each : {GnssStatus::kSingle, GnssStatus::kFloat, GnssStatus::kFixed}) {
+    const auto e = static_cast<std::size_t>(each);
+    const int b = BiasIndex(each);
+    if (bias_sigma_m_[e] <= 0.0) {
+      if (each != status) continue;  // not reported yet
+      // The status's first fix: its bias starts as a new process.
+      bias_sigma_m_[e] = sigma_m;
+      x_.segment<3>(b).setZero();
+      P_.block<3, kN>(b, 0).setZero();
+      P_.block<kN, 3>(0, b).setZero();
+      P_.block<3, 3>(b, b) = config_.bias_fraction * AxisVariance(sigma_m);
+      continue;
+    }
+    if (each == status) bias_sigma_m_[e] = sigma_m;
+    const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(bias_sigma_m_[e]);
+    const double phi = std::exp(-dt / config_.bias_tau_s[e]);
+    x_.segment<3>(b) *= phi;
+    P_.block<3, kN>(b, 0) *= phi;
+    P_.block<kN, 3>(0, b) *= phi;
+    P_.block<3, 3>(b, b) += (1.0 - phi * phi) * stationary;
+  }
   if (status != status_) {
-    // A new solution type: its bias is a new process.
-    x_.segment<3>(kB).setZero();
-    P_.block<3, kN>(kB, 0).setZero();
-    P_.block<kN, 3>(0, kB).setZero();
-    P_.block<3, 3>(kB, kB) = stationary;
+    // A new solution type: the displacement test and the running mean start again.
     status_ = status;
     accepted_mark_.valid = received_mark_.valid = false;
     DropHeld();
     mean_innovation_.setZero();
     mean_cov_.setZero();
-  } else {
-    const double phi = std::exp(-dt / config_.bias_tau_s[static_cast<std::size_t>(s)]);
-    x_.segment<3>(kB) *= phi;
-    P_.block<3, kN>(kB, 0) *= phi;
-    P_.block<kN, 3>(0, kB) *= phi;
-    P_.block<3, 3>(kB, kB) += (1.0 - phi * phi) * stationary;
   }
   t_s_ = t_s;
   return dt;
@@ -163,7 +161,9 @@ Eigen::Matrix3d GnssFilter::BiasChange(double dt_s, GnssStatus status, double si
 Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
                                     const Eigen::Vector3d& lever,
                                     const Eigen::Vector3d& v,
+                                    GnssStatus status,
                                     Eigen::Matrix<double, 3, kN>* H) const {
+  const int b = BiasIndex(status);
   const Eigen::Matrix3d Rg = Yaw(x_(kPsiG));
   const Eigen::Matrix3d Rc = CorrectionRotation();
   const Eigen::Matrix3d Re = TrackRotation();
@@ -186,9 +186,9 @@ Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
   H->col(kPsiE) = Rg * Rc * YawDerivative(body_turned);
   // The tilt's columns stay 0: the fixes' height does not enter the track's roll and pitch
   // (gnss_filter.h), only the straight windows' climb does.
-  H->block<3, 3>(0, kB).setIdentity();
+  H->block<3, 3>(0, b).setIdentity();
   H->col(kL) = -v_w;
-  return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(kB) - v_w * x_(kL);
+  return Rg * q + x_.segment<3>(kTg) + x_.segment<3>(b) - v_w * x_(kL);
 }
 
 void GnssFilter::AdaptDrift(double dt_s,
@@ -261,12 +261,14 @@ GnssDecision GnssFilter::Update(double t_s,
                                 double sigma_m,
                                 const Eigen::Matrix3d& reg_cov,
                                 const Eigen::Vector3d& lever_odom) {
+  // No solution, no position (the health check of fusion/gnss.h rejects it first).
+  if (status == GnssStatus::kNone) return GnssDecision::kRejectedInnovation;
   const double dt_s = PropagateBias(t_s, status, sigma_m);
   const auto s = static_cast<std::size_t>(status);
   const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
   const Eigen::Matrix3d white = inflation_[s] * (white_raw - reg_cov) + reg_cov;
   Eigen::Matrix<double, 3, kN> H;
-  const Eigen::Vector3d y = z - Predict(p_odom, lever_odom, v_world, &H);
+  const Eigen::Vector3d y = z - Predict(p_odom, lever_odom, v_world, status, &H);
   const Eigen::Matrix3d HPHt = H * P_ * H.transpose();
   const Eigen::Matrix3d S = HPHt + white;
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
@@ -376,7 +378,7 @@ void GnssFilter::Fuse(const HeldFix& f) {
   const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov +
                                 BiasChange(t_s_ - f.mark.t_s, f.status, f.sigma_m);
   Eigen::Matrix<double, 3, kN> H;
-  const Eigen::Vector3d y = f.mark.z - Predict(f.mark.p_odom, f.lever, f.v_world, &H);
+  const Eigen::Vector3d y = f.mark.z - Predict(f.mark.p_odom, f.lever, f.v_world, f.status, &H);
   const Eigen::Matrix3d S = H * P_ * H.transpose() + white;
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
 

@@ -18,9 +18,17 @@
 // with
 //   - a correction (psi_g, t_g) of T_W_G, the ENU -> world alignment: constant, uncertain by the
 //     first fixes' errors (fusion/gnss.h gives its initial value);
-//   - the receiver's bias b: first-order Gauss-Markov per axis, correlation time and stationary
-//     deviation per solution status (reset when the status changes: a float bias does not carry
-//     into a fixed solution);
+//   - the receiver's bias b_s of each solution status s (single, float, fixed): first-order
+//     Gauss-Markov per axis, correlation time and stationary deviation per status, a fix seeing
+//     its own status's. A float bias does not carry into a fixed solution, but each runs through
+//     time whichever status is reported: a fixed solution's error is the differential residual
+//     of the atmosphere, the orbits and the multipath at that place and time (Groves 2013 sec.
+//     10.4), there before and after a few seconds of float; and an RTK engine's float solution
+//     is its Kalman filter, which runs every epoch, the fixed one that filter with the integer
+//     ambiguities resolved (RTKLIB 2.4.2, src/rtkpos.c, relpos(): the float state updated every
+//     epoch, the fixed solution resolved from it by LAMBDA). Reset at each status change, the
+//     first fixed fix after a float stretch was split between a fresh bias and the state
+//     (false_fix, seed 10: glio 0.054 -> 0.040 m with the biases kept);
 //   - the fix latency L (constant): the fix is where the antenna was L seconds earlier, z shifted
 //     by -v L; observable from speed changes and turns;
 //   - the track yaw psi_e (constant): the yaw of the odometry's track against its own heading.
@@ -245,9 +253,10 @@ class CourseWindow {
 
 class GnssFilter {
  public:
-  // t_g(3) psi_g t_c(3) psi_c b(3) L psi_e tilt(2) level(2), the gyro heading's error, bias
-  // and scale error (e_g, b_g, s_g), and the accelerometer's horizontal bias (body x, y).
-  static constexpr int kN = 22;
+  // t_g(3) psi_g t_c(3) psi_c, the receiver's bias of each status (single, float, fixed: 3
+  // each), L psi_e tilt(2) level(2), the gyro heading's error, bias and scale error (e_g, b_g,
+  // s_g), and the accelerometer's horizontal bias (body x, y).
+  static constexpr int kN = 28;
   using Vec = Eigen::Matrix<double, kN, 1>;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
@@ -323,12 +332,12 @@ class GnssFilter {
   const Mat& P() const { return P_; }
   double last_nis() const { return last_nis_; }
   double inflation(GnssStatus s) const { return inflation_[static_cast<int>(s)]; }
-  double latency_s() const { return x_(11); }
-  double track_yaw_rad() const { return x_(12); }
+  double latency_s() const { return x_(kL); }
+  double track_yaw_rad() const { return x_(kPsiE); }
   // The track's roll and pitch (rotations about W's x and y through the odometry origin).
-  Eigen::Vector2d track_tilt_rad() const { return x_.segment<2>(13); }
+  Eigen::Vector2d track_tilt_rad() const { return x_.segment<2>(kTilt); }
   // The levelling error of the odometry frame (C's roll and pitch about W's x and y).
-  Eigen::Vector2d level_rad() const { return x_.segment<2>(15); }
+  Eigen::Vector2d level_rad() const { return x_.segment<2>(kLevel); }
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
   // Held fixes (GnssDecision::kHeld) their stream confirmed (fused) and did not (dropped).
@@ -343,20 +352,42 @@ class GnssFilter {
   int level_rejected() const { return level_rejected_; }
   double level_scale() const { return level_scale_; }
   // The accelerometer's horizontal bias (body x, y; m/s^2) as estimated.
-  Eigen::Vector2d accel_bias_mps2() const { return x_.segment<2>(20); }
+  Eigen::Vector2d accel_bias_mps2() const { return x_.segment<2>(kBa); }
   // The gyro's residual z bias (rad/s) as estimated.
-  double gyro_bias_radps() const { return x_(18); }
+  double gyro_bias_radps() const { return x_(kBg); }
   // The adaptive scales of the horizontal and the vertical drift (AdaptDrift); the larger.
   const Eigen::Vector2d& drift_scales() const { return drift_scale_; }
   double drift_scale() const { return drift_scale_.maxCoeff(); }
-  const Eigen::Vector3d bias() const { return x_.segment<3>(8); }
+  // The bias of the status of the latest fix (zero before the first).
+  Eigen::Vector3d bias() const {
+    return status_ == GnssStatus::kNone ? Eigen::Vector3d::Zero()
+                                        : Eigen::Vector3d(x_.segment<3>(BiasIndex(status_)));
+  }
 
  private:
+  // Index of each block of the state.
+  static constexpr int kTg = 0;
+  static constexpr int kPsiG = 3;
+  static constexpr int kTc = 4;
+  static constexpr int kPsiC = 7;
+  static constexpr int kB = 8;  // the biases: single, float, fixed
+  static constexpr int kL = 17;
+  static constexpr int kPsiE = 18;
+  static constexpr int kTilt = 19;   // (roll, pitch) of the track
+  static constexpr int kLevel = 21;  // (roll, pitch) of C: the odometry frame's levelling error
+  static constexpr int kEg = 23;     // the gyro heading's error, its residual bias and scale error
+  static constexpr int kBg = 24;
+  static constexpr int kSg = 25;
+  static constexpr int kBa = 26;  // the accelerometer's horizontal bias (body x, y)
+  // The bias block of a status other than none.
+  static constexpr int BiasIndex(GnssStatus s) { return kB + 3 * (static_cast<int>(s) - 1); }
   Eigen::Vector3d Predict(const Eigen::Vector3d& p_odom,
                           const Eigen::Vector3d& lever_odom,
                           const Eigen::Vector3d& v_world,
+                          GnssStatus status,
                           Eigen::Matrix<double, 3, kN>* H) const;
-  // The bias to t_s (a new process when the status changed); returns the time since the last fix.
+  // Every status's bias to t_s (a status's first fix starts its process); returns the time since
+  // the last fix.
   double PropagateBias(double t_s, GnssStatus status, double sigma_m);
   void Adapt(GnssStatus status, double nis);
   void AdaptDrift(double dt_s,
@@ -383,6 +414,8 @@ class GnssFilter {
   Mat P_ = Mat::Zero();
   double t_s_ = 0.0;
   GnssStatus status_ = GnssStatus::kNone;
+  // Per status: the 1-sigma of its latest fix (0: none yet, its bias not started).
+  std::array<double, 4> bias_sigma_m_{0.0, 0.0, 0.0, 0.0};
   std::array<double, 4> inflation_{1.0, 1.0, 1.0, 1.0};
   std::array<double, 4> nis_mean_{1.0, 1.0, 1.0, 1.0};
   double last_nis_ = 0.0;

@@ -217,6 +217,37 @@ TEST(GnssFilter, FixesAfterARejectedOneAreFusedOnlyWhenTheirStreamPassesForAWind
   EXPECT_GT(d.filter.bias().z(), 0.01);
 }
 
+// Each status's bias is a process of its own that runs through time: the receiver's error is a
+// property of the place and the time, so a fixed solution a few seconds of float later has the
+// error it had before them (decayed by its 5 s correlation). A fixed bias learned before a 2 s
+// float stretch is still known after it: the first fixed fix does not pull the estimate towards
+// its error again. (Reset at each status change, the bias starts at 0 and that fix's error is
+// split between it and the state: the estimate jumps by a share of it.)
+TEST(GnssFilter, AFixedBiasIsKeptAcrossAShortFloatStretch) {
+  Drive d;
+  const Eigen::Vector3d offset(0.0, 0.0, 0.06);
+  const auto biased = [&](double, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p + offset;
+  };
+  // Exact fixed fixes fix the alignment; then the fixed solution's error rises to 6 cm in height
+  // for 5 s while the odometry claims 3 cm of drift per keyframe (the split between bias and
+  // drift is the filter's).
+  d.Run(20.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.03, 0.0));
+  d.Run(5.0, kPerfectOdometry, biased, GnssStatus::kFixed, 0.02, Drift(0.03, 0.0));
+  const Eigen::Vector3d p(d.t, 0.0, 0.0);
+  const double before = d.Output(p).z();
+  const double bias = d.filter.bias().z();
+  EXPECT_GT(bias, 0.01);
+  d.Run(2.0, kPerfectOdometry, kExact, GnssStatus::kFloat, 0.3, Drift(0.03, 0.0));
+  EXPECT_NE(d.filter.bias().z(), bias);  // the float's own
+  d.Run(0.1, kPerfectOdometry, biased, GnssStatus::kFixed, 0.02, Drift(0.03, 0.0));
+  EXPECT_EQ(d.rejected, 0);
+  // The fixed bias, decayed over the 2.1 s (exp(-2.1 / 5) = 0.66), updated by one fix.
+  EXPECT_GT(d.filter.bias().z(), 0.6 * bias);
+  EXPECT_LT(std::abs(d.Output(p).z() - before), 0.1 * offset.z())
+      << "before " << before << " after " << d.Output(p).z() << " bias " << bias;
+}
+
 // A held stream is also compared with its first fix: after a float stretch (the state uncertain
 // by decimetres) a `fixed` stream whose error creeps by 3 cm per fix passes the displacement test
 // fix to fix and the innovation gate for a dozen fixes, more than the 1 s window, but moves by
