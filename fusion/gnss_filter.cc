@@ -96,16 +96,25 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
   G.topLeftCorner<3, 3>() = Rc;
   G.topRightCorner<3, 3>() = -RotationDerivative(q);
   G.bottomRightCorner<3, 3>().setIdentity();
-  // The adaptive scales (AdaptDrift): the horizontal one on t_c's x and y, the vertical one on
+  // The levelling's own scale (UpdateLevel, taught by the accelerometer alone, never by the
+  // fixes) scales the registration's roll and pitch, before G: the tilt it did not claim is a
+  // tilt about this sensor as well, and turns t_c with it, so a window that corrects it later
+  // turns the track about where it tilted, not about the odometry origin. (Scaled after G, on
+  // the levelling's variance alone, a correction moved t_c by 1 / sqrt(scale) of the lever: at
+  // 75 m from the origin, vineyard seed 7, a window at 99.8 s took 1 mrad of pitch and dropped the
+  // published height by 8 cm, where the fixes had it within 3 cm.)
+  Eigen::Matrix<double, 6, 1> tilt_root = Eigen::Matrix<double, 6, 1>::Ones();
+  tilt_root.segment<2>(3).setConstant(std::sqrt(level_scale_));
+  const Eigen::Matrix<double, 6, 6> cov_tilt =
+      tilt_root.asDiagonal() * cov_local * tilt_root.asDiagonal();
+  // The adaptive scales of AdaptDrift: the horizontal one on t_c's x and y, the vertical one on
   // its height only; the levelling and the yaw keep the registration's own (gnss_filter.h: a
   // receiver's persistent vertical error must not tilt the published attitude).
-  Eigen::Matrix<double, 6, 1> root;
-  // The levelling's own scale (UpdateLevel) is taught by the accelerometer alone, never by the
-  // fixes.
-  root << std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.y()),
-      std::sqrt(level_scale_), std::sqrt(level_scale_), 1.0;
+  Eigen::Matrix<double, 6, 1> root = Eigen::Matrix<double, 6, 1>::Ones();
+  root.head<3>() << std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.x()),
+      std::sqrt(drift_scale_.y());
   const Eigen::Matrix<double, 6, 6> Q =
-      root.asDiagonal() * (G * cov_local * G.transpose()) * root.asDiagonal();
+      root.asDiagonal() * (G * cov_tilt * G.transpose()) * root.asDiagonal();
   // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
   P_(idx, idx) += Q;

@@ -130,7 +130,8 @@
 // x, y), correlated with the levelling from the start, told apart from it when the heading
 // changes. A window past the gate is held out until the next confirms it (as the heading's);
 // the levelling's drift noise is scaled by what the windows see of it (covariance matching), a
-// scale no receiver error can raise, since the windows know nothing of GNSS.
+// scale no receiver error can raise, since the windows know nothing of GNSS; the scaled tilt is
+// a tilt about the sensor where it happened, as the registration's own (AddDrift).
 #pragma once
 
 #include <Eigen/Core>

@@ -842,6 +842,39 @@ TEST(GnssFilter, GravityLevelFollowsATiltTheRegistrationsDidNotClaim) {
   EXPECT_EQ(g.level_rad().x(), 0.0);
 }
 
+// The levelling's scale says the registrations under-claim their tilt; the tilt they did not
+// claim is about the sensor where it happened, like the one they did, so a window that corrects
+// it turns the track about that place: the published position there stays where it was. (Scaled
+// on the levelling's variance alone, the correction turned the track about the odometry origin,
+// 45 m away, and moved that position by most of the lever.)
+TEST(GnssFilter, GravityLevelTurnsTheTrackAboutWhereItTilted) {
+  const double roll = 0.3 * kDegToRad;
+  GnssFilter f(LevelConfig());
+  f.Initialize(0.0);
+  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  const Eigen::Vector2d none = Eigen::Vector2d::Zero();
+  // As above: a roll at 10 s the registrations did not claim teaches the scale.
+  for (double t = 5.0; t <= 40.0 + 1e-9; t += 5.0) {
+    f.AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), Eigen::Vector3d(t, 0.0, 0.0));
+    const Eigen::Vector2d level(t > 10.0 ? roll : 0.0, 0.0);
+    f.UpdateLevel(Window(level, none, 0.0, f.config().gravity_mps2), Eigen::Vector3d(t, 0, 0));
+  }
+  ASSERT_GT(f.level_scale(), 10.0);
+  // At 45 m the odometry frame pitches by 0.05 deg about the sensor; the windows after it see it.
+  const Eigen::Vector3d tilted_at(45.0, 0.0, 0.0);
+  f.AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), tilted_at);
+  const Eigen::Vector3d before = f.Correction() * tilted_at;
+  const double pitch = 0.05 * kDegToRad;
+  for (double t = 50.0; t <= 60.0 + 1e-9; t += 5.0) {
+    f.UpdateLevel(Window(Eigen::Vector2d(roll, pitch), none, 0.0, f.config().gravity_mps2),
+                  Eigen::Vector3d(t, 0, 0));
+  }
+  EXPECT_NEAR(f.level_rad().y(), pitch, 0.3 * pitch);
+  // The lever from the origin: 0.05 deg over 45 m is 3.9 cm.
+  EXPECT_LT((f.Correction() * tilted_at - before).norm(), 0.2 * pitch * tilted_at.x())
+      << "moved by " << (f.Correction() * tilted_at - before).transpose();
+}
+
 TEST(GnssFilter, GravityLevelTellsTheAccelerometerBiasFromTheLevellingOverATurn) {
   // The static calibration at heading 0 took a 1.8 mg horizontal bias for tilt: W is off level
   // by -M^-1 b / g, and at heading 0 the windows read 0. After a U-turn the bias turns with the
