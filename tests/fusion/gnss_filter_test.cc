@@ -811,6 +811,19 @@ LevelSample Window(const Eigen::Vector2d& level, const Eigen::Vector2d& b, doubl
   return s;
 }
 
+// A drive along x whose registrations claim 0.01 deg of roll and pitch per keyframe (one every
+// 5 s, to 40 s), a levelling window at each; at 10 s the odometry frame rolls by `roll`.
+void RollAtTenSeconds(double roll, GnssFilter* f) {
+  f->Initialize(0.0);
+  f->StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  for (double t = 5.0; t <= 40.0 + 1e-9; t += 5.0) {
+    f->AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), Eigen::Vector3d(t, 0.0, 0.0));
+    const Eigen::Vector2d level(t > 10.0 ? roll : 0.0, 0.0);
+    f->UpdateLevel(Window(level, Eigen::Vector2d::Zero(), 0.0, f->config().gravity_mps2),
+                   Eigen::Vector3d(t, 0, 0));
+  }
+}
+
 TEST(GnssFilter, GravityLevelFollowsATiltTheRegistrationsDidNotClaim) {
   // The registrations claim 0.01 deg of roll and pitch per keyframe; at 10 s the odometry frame
   // rolls by 0.3 deg (a 16-beam scan in narrow rows: vineyard, seed 7). Its first window is
@@ -818,14 +831,8 @@ TEST(GnssFilter, GravityLevelFollowsATiltTheRegistrationsDidNotClaim) {
   // registrations' covariance is optimistic.
   const double roll = 0.3 * kDegToRad;
   GnssFilter f(LevelConfig());
-  f.Initialize(0.0);
-  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
+  RollAtTenSeconds(roll, &f);
   const Eigen::Vector2d none = Eigen::Vector2d::Zero();
-  for (double t = 5.0; t <= 40.0 + 1e-9; t += 5.0) {
-    f.AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), Eigen::Vector3d(t, 0.0, 0.0));
-    const Eigen::Vector2d level(t > 10.0 ? roll : 0.0, 0.0);
-    f.UpdateLevel(Window(level, none, 0.0, f.config().gravity_mps2), Eigen::Vector3d(t, 0, 0));
-  }
   EXPECT_EQ(f.level_rejected(), 1);
   EXPECT_EQ(f.level_drifts(), 1);
   EXPECT_NEAR(f.level_rad().x(), roll, 0.05 * roll);
@@ -850,15 +857,9 @@ TEST(GnssFilter, GravityLevelFollowsATiltTheRegistrationsDidNotClaim) {
 TEST(GnssFilter, GravityLevelTurnsTheTrackAboutWhereItTilted) {
   const double roll = 0.3 * kDegToRad;
   GnssFilter f(LevelConfig());
-  f.Initialize(0.0);
-  f.StartLevel(Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero());
-  const Eigen::Vector2d none = Eigen::Vector2d::Zero();
   // As above: a roll at 10 s the registrations did not claim teaches the scale.
-  for (double t = 5.0; t <= 40.0 + 1e-9; t += 5.0) {
-    f.AddDrift(Drift(0.001, 0.0, 0.01 * kDegToRad), Eigen::Vector3d(t, 0.0, 0.0));
-    const Eigen::Vector2d level(t > 10.0 ? roll : 0.0, 0.0);
-    f.UpdateLevel(Window(level, none, 0.0, f.config().gravity_mps2), Eigen::Vector3d(t, 0, 0));
-  }
+  RollAtTenSeconds(roll, &f);
+  const Eigen::Vector2d none = Eigen::Vector2d::Zero();
   ASSERT_GT(f.level_scale(), 10.0);
   // At 45 m the odometry frame pitches by 0.05 deg about the sensor; the windows after it see it.
   const Eigen::Vector3d tilted_at(45.0, 0.0, 0.0);
