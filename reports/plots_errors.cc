@@ -1,8 +1,12 @@
 // errors.png: translation and rotation error of every mode against time, outages shaded, over
 // a strip of the GNSS receiver state.
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reports/plots.h"
@@ -15,10 +19,46 @@ namespace {
 // errors.png: two panels (translation, rotation) and a GNSS-state strip under them.
 struct ErrorsLayout {
   Axes panels[2];
+  // Per panel, the modes drawn off scale (clamped at the top) and their largest error.
+  std::vector<std::pair<std::string, double>> off_scale[2];
   Axes strip;  // the x axis of the strip; top_px/bottom_px: its band
 };
 
-ErrorsLayout LayOutErrors(const ErrorsPlot& plot) {
+// A mode whose largest error is more than this many times the smallest mode's largest is drawn
+// off scale: clamped at the top of the panel and named with its largest error in the legend.
+// One mode far off (mode gnss dead-reckoning a 60 s outage on the IMU: 107 m) flattened every
+// other mode's centimetres to the axis; with it off scale the smallest mode's peak spans at least
+// a tenth of the panel.
+constexpr double kOffScaleRatio = 10.0;
+
+// The y range of one panel and the modes off its scale, from each mode's largest error.
+double PanelMax(const ErrorsPlot& plot,
+                const std::vector<std::string>& modes,
+                bool rot,
+                std::vector<std::pair<std::string, double>>* off_scale) {
+  std::vector<double> peak(modes.size(), 0.0);
+  for (const ErrorRow& r : plot.rows) {
+    const auto it = std::find(modes.begin(), modes.end(), r.mode);
+    const double v = rot ? r.rot_err_deg : r.trans_err_m;
+    if (it != modes.end() && std::isfinite(v))
+      peak[it - modes.begin()] = std::max(peak[it - modes.begin()], v);
+  }
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double v : peak) {
+    if (v > 0.0) smallest = std::min(smallest, v);
+  }
+  double m = 0.0;
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    if (std::isfinite(smallest) && peak[k] > kOffScaleRatio * smallest) {
+      off_scale->emplace_back(modes[k], peak[k]);
+    } else {
+      m = std::max(m, peak[k]);
+    }
+  }
+  return m > 0.0 ? 1.1 * m : 1.0;
+}
+
+ErrorsLayout LayOutErrors(const ErrorsPlot& plot, const std::vector<std::string>& modes) {
   // The time range of the rows.
   double t0 = std::numeric_limits<double>::infinity();
   double t1 = -t0;
@@ -48,9 +88,7 @@ ErrorsLayout LayOutErrors(const ErrorsPlot& plot) {
     ax.x_min = t0;
     ax.x_max = t1;
     ax.y_min = 0.0;
-    double m = 0.0;
-    for (const ErrorRow& r : plot.rows) m = std::max(m, panel == 1 ? r.rot_err_deg : r.trans_err_m);
-    ax.y_max = m > 0.0 ? 1.1 * m : 1.0;
+    ax.y_max = PanelMax(plot, modes, panel == 1, &layout.off_scale[panel]);
   }
   layout.strip.left_px = left;
   layout.strip.right_px = right;
@@ -61,11 +99,13 @@ ErrorsLayout LayOutErrors(const ErrorsPlot& plot) {
   return layout;
 }
 
-// One panel of errors.png: the outages shaded, the axes, each mode's error against time.
+// One panel of errors.png: the outages shaded, the axes, each mode's error against time, and
+// a note at the top right naming each mode off the scale with its largest error.
 void DrawErrorPanel(Canvas& canvas,
                     const Axes& ax,
                     const ErrorsPlot& plot,
                     const std::vector<std::string>& modes,
+                    const std::vector<std::pair<std::string, double>>& off_scale,
                     bool rot) {
   for (const TimeInterval& iv : plot.outages) {
     canvas.FillRect(ax.X(std::max(iv.start_s, ax.x_min)), ax.top_px,
@@ -80,6 +120,16 @@ void DrawErrorPanel(Canvas& canvas,
         line.push_back(ax.Clamped(r.t_s, rot ? r.rot_err_deg : r.trans_err_m));
     }
     canvas.DrawPolyline(line, ModeColor(modes[k], static_cast<int>(k)), 2.0);
+  }
+  double y = ax.top_px + 8.0;
+  for (const auto& [mode, peak] : off_scale) {
+    const auto k = std::find(modes.begin(), modes.end(), mode) - modes.begin();
+    TextStyle note = PlotSmallStyle(ModeColor(mode, static_cast<int>(k)));
+    note.align = TextAlign::kRight;
+    canvas.DrawText(ax.right_px - 10.0, y,
+                    fmt::format("{} off scale: max {:.3g} {}", mode, peak, rot ? "deg" : "m"),
+                    note);
+    y += 22.0;
   }
 }
 
@@ -138,7 +188,7 @@ std::vector<LegendEntry> ErrorsLegend(const std::vector<std::string>& modes,
 
 Canvas RenderErrors(const ErrorsPlot& plot) {
   const std::vector<std::string> modes = ModesInOrder(plot.rows);
-  const ErrorsLayout layout = LayOutErrors(plot);
+  const ErrorsLayout layout = LayOutErrors(plot, modes);
   FigureFrame frame;
   frame.width_px = plot.width_px;
   frame.height_px = plot.height_px;
@@ -147,7 +197,8 @@ Canvas RenderErrors(const ErrorsPlot& plot) {
   frame.legend_px = {layout.panels[0].left_px, 62.0};  // one row under the title
   return DrawFigure(frame, [&](Canvas& canvas) {
     for (int panel = 0; panel < 2; ++panel) {
-      DrawErrorPanel(canvas, layout.panels[panel], plot, modes, panel == 1);
+      DrawErrorPanel(canvas, layout.panels[panel], plot, modes, layout.off_scale[panel],
+                     panel == 1);
     }
     DrawGnssStrip(canvas, layout.strip, plot, modes);
   });

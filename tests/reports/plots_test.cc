@@ -161,6 +161,37 @@ TEST(Plots, ErrorsAndSweepRender) {
   s.WritePng(std::string(GLIO_BINARY_DIR) + "/plots_test_sweep.png");
 }
 
+// A mode far off the others (gnss dead-reckoning an outage: metres against centimetres) is drawn
+// off scale, so the others' errors stay readable: glio's line spans most of the translation
+// panel's height instead of lying on its axis.
+TEST(Plots, ErrorsPutAModeFarOffTheOthersOffScale) {
+  ErrorsPlot ep;
+  ep.title = "off scale";
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.5 * i;
+    ep.rows.push_back({"glio", t, 0.01 + 0.04 * std::sin(0.1 * t) * std::sin(0.1 * t), 0.1});
+    ep.rows.push_back({"gnss", t, 0.04 * t * t, 0.2});
+  }
+  const Canvas e = RenderErrors(ep);
+  // The translation panel lies between the legend (y 62) and the rotation panel (y 465 on).
+  int top = e.height(), bottom = 0;
+  const Color glio = ModeColor("glio");
+  for (int y = 115; y < 390; ++y) {
+    for (int x = 100; x < e.width() - 30; ++x) {
+      const Color p = e.At(x, y);
+      if (std::abs(p.r - glio.r) <= 12 && std::abs(p.g - glio.g) <= 12 &&
+          std::abs(p.b - glio.b) <= 12) {
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+      }
+    }
+  }
+  EXPECT_GT(bottom - top, 150) << "glio spans rows " << top << "-" << bottom;
+  // gnss is still drawn, clamped at the top of the panel.
+  EXPECT_GT(CountColour(e, ModeColor("gnss")), 300);
+  e.WritePng(std::string(GLIO_BINARY_DIR) + "/plots_test_errors_off_scale.png");
+}
+
 TEST(RunFolderIo, WritesEveryFileAndRendersBack) {
   const worlds::World world = SmallWorld();
   const std::string dir = std::string(GLIO_BINARY_DIR) + "/plots_test_run";
