@@ -128,19 +128,19 @@ double GnssFilter::PropagateBias(double t_s, GnssStatus status, double sigma_m) 
   // after a few seconds of float has the error it had before them, decayed by its correlation.
   for (const GnssStatus each : {GnssStatus::kSingle, GnssStatus::kFloat, GnssStatus::kFixed}) {
     const auto e = static_cast<std::size_t>(each);
+    const bool started = bias_sigma_m_[e] > 0.0;
+    if (!started && each != status) continue;  // not reported yet
+    if (each == status) bias_sigma_m_[e] = sigma_m;
     const int b = BiasIndex(each);
-    if (bias_sigma_m_[e] <= 0.0) {
-      if (each != status) continue;  // not reported yet
+    const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(bias_sigma_m_[e]);
+    if (!started) {
       // The status's first fix: its bias starts as a new process.
-      bias_sigma_m_[e] = sigma_m;
       x_.segment<3>(b).setZero();
       P_.block<3, kN>(b, 0).setZero();
       P_.block<kN, 3>(0, b).setZero();
-      P_.block<3, 3>(b, b) = config_.bias_fraction * AxisVariance(sigma_m);
+      P_.block<3, 3>(b, b) = stationary;
       continue;
     }
-    if (each == status) bias_sigma_m_[e] = sigma_m;
-    const Eigen::Matrix3d stationary = config_.bias_fraction * AxisVariance(bias_sigma_m_[e]);
     const double phi = std::exp(-dt / config_.bias_tau_s[e]);
     x_.segment<3>(b) *= phi;
     P_.block<3, kN>(b, 0) *= phi;
@@ -165,6 +165,15 @@ Eigen::Matrix3d GnssFilter::BiasChange(double dt_s, GnssStatus status, double si
   const double phi =
       std::exp(-std::max(0.0, dt_s) / config_.bias_tau_s[static_cast<std::size_t>(status)]);
   return 2.0 * (1.0 - phi) * config_.bias_fraction * AxisVariance(sigma_m);
+}
+
+Eigen::Matrix3d GnssFilter::WhiteVariance(GnssStatus status,
+                                          double sigma_m,
+                                          const Eigen::Matrix3d& reg_cov,
+                                          Eigen::Matrix3d* raw) const {
+  const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
+  if (raw != nullptr) *raw = white_raw;
+  return inflation_[static_cast<std::size_t>(status)] * (white_raw - reg_cov) + reg_cov;
 }
 
 Eigen::Vector3d GnssFilter::Predict(const Eigen::Vector3d& p,
@@ -273,9 +282,8 @@ GnssDecision GnssFilter::Update(double t_s,
   // No solution, no position (the health check of fusion/gnss.h rejects it first).
   if (status == GnssStatus::kNone) return GnssDecision::kRejectedInnovation;
   const double dt_s = PropagateBias(t_s, status, sigma_m);
-  const auto s = static_cast<std::size_t>(status);
-  const Eigen::Matrix3d white_raw = (1.0 - config_.bias_fraction) * AxisVariance(sigma_m) + reg_cov;
-  const Eigen::Matrix3d white = inflation_[s] * (white_raw - reg_cov) + reg_cov;
+  Eigen::Matrix3d white_raw;
+  const Eigen::Matrix3d white = WhiteVariance(status, sigma_m, reg_cov, &white_raw);
   Eigen::Matrix<double, 3, kN> H;
   const Eigen::Vector3d y = z - Predict(p_odom, lever_odom, v_world, status, &H);
   const Eigen::Matrix3d HPHt = H * P_ * H.transpose();
@@ -379,12 +387,9 @@ void GnssFilter::DropHeld() {
 }
 
 void GnssFilter::Fuse(const HeldFix& f) {
-  const auto s = static_cast<std::size_t>(f.status);
-  const Eigen::Matrix3d white_raw =
-      (1.0 - config_.bias_fraction) * AxisVariance(f.sigma_m) + f.reg_cov;
   // A held fix meets the bias as it is now (propagated to the latest fix): the bias's change
   // since the fix was taken counts as white noise of it (0 for a fix fused when it arrives).
-  const Eigen::Matrix3d white = inflation_[s] * (white_raw - f.reg_cov) + f.reg_cov +
+  const Eigen::Matrix3d white = WhiteVariance(f.status, f.sigma_m, f.reg_cov) +
                                 BiasChange(t_s_ - f.mark.t_s, f.status, f.sigma_m);
   Eigen::Matrix<double, 3, kN> H;
   const Eigen::Vector3d y = f.mark.z - Predict(f.mark.p_odom, f.lever, f.v_world, f.status, &H);

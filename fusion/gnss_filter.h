@@ -485,6 +485,12 @@ class GnssFilter {
     Eigen::Vector3d lever = Eigen::Vector3d::Zero();
   };
   void Fuse(const HeldFix& f);
+  // The white part of a fix's variance (the reported one's share that is not the bias) with the
+  // registration's covariance: after the status's adaptive inflation, and before it in *raw.
+  Eigen::Matrix3d WhiteVariance(GnssStatus status,
+                                double sigma_m,
+                                const Eigen::Matrix3d& reg_cov,
+                                Eigen::Matrix3d* raw = nullptr) const;
   // The covariance of the status's bias change over dt_s (a fix of 1-sigma sigma_m).
   Eigen::Matrix3d BiasChange(double dt_s, GnssStatus status, double sigma_m) const;
   void DropHeld();

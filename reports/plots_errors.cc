@@ -19,13 +19,13 @@ namespace {
 // errors.png: two panels (translation, rotation) and a GNSS-state strip under them.
 struct ErrorsLayout {
   Axes panels[2];
-  // Per panel, the modes drawn off scale (clamped at the top) and their largest error.
-  std::vector<std::pair<std::string, double>> off_scale[2];
+  // Per panel, the modes drawn off scale (clamped at the top): index in the modes, largest error.
+  std::vector<std::pair<std::size_t, double>> off_scale[2];
   Axes strip;  // the x axis of the strip; top_px/bottom_px: its band
 };
 
 // A mode whose largest error is more than this many times the smallest mode's largest is drawn
-// off scale: clamped at the top of the panel and named with its largest error in the legend.
+// off scale: clamped at the top of the panel and named with its largest error at its top right.
 // One mode far off (mode gnss dead-reckoning a 60 s outage on the IMU: 107 m) flattened every
 // other mode's centimetres to the axis; with it off scale the smallest mode's peak spans at least
 // a tenth of the panel.
@@ -35,7 +35,7 @@ constexpr double kOffScaleRatio = 10.0;
 double PanelMax(const ErrorsPlot& plot,
                 const std::vector<std::string>& modes,
                 bool rot,
-                std::vector<std::pair<std::string, double>>* off_scale) {
+                std::vector<std::pair<std::size_t, double>>* off_scale) {
   std::vector<double> peak(modes.size(), 0.0);
   for (const ErrorRow& r : plot.rows) {
     const auto it = std::find(modes.begin(), modes.end(), r.mode);
@@ -50,7 +50,7 @@ double PanelMax(const ErrorsPlot& plot,
   double m = 0.0;
   for (std::size_t k = 0; k < modes.size(); ++k) {
     if (std::isfinite(smallest) && peak[k] > kOffScaleRatio * smallest) {
-      off_scale->emplace_back(modes[k], peak[k]);
+      off_scale->emplace_back(k, peak[k]);
     } else {
       m = std::max(m, peak[k]);
     }
@@ -105,7 +105,7 @@ void DrawErrorPanel(Canvas& canvas,
                     const Axes& ax,
                     const ErrorsPlot& plot,
                     const std::vector<std::string>& modes,
-                    const std::vector<std::pair<std::string, double>>& off_scale,
+                    const std::vector<std::pair<std::size_t, double>>& off_scale,
                     bool rot) {
   for (const TimeInterval& iv : plot.outages) {
     canvas.FillRect(ax.X(std::max(iv.start_s, ax.x_min)), ax.top_px,
@@ -122,12 +122,11 @@ void DrawErrorPanel(Canvas& canvas,
     canvas.DrawPolyline(line, ModeColor(modes[k], static_cast<int>(k)), 2.0);
   }
   double y = ax.top_px + 8.0;
-  for (const auto& [mode, peak] : off_scale) {
-    const auto k = std::find(modes.begin(), modes.end(), mode) - modes.begin();
-    TextStyle note = PlotSmallStyle(ModeColor(mode, static_cast<int>(k)));
+  for (const auto& [k, peak] : off_scale) {
+    TextStyle note = PlotSmallStyle(ModeColor(modes[k], static_cast<int>(k)));
     note.align = TextAlign::kRight;
     canvas.DrawText(ax.right_px - 10.0, y,
-                    fmt::format("{} off scale: max {:.3g} {}", mode, peak, rot ? "deg" : "m"),
+                    fmt::format("{} off scale: max {:.3g} {}", modes[k], peak, rot ? "deg" : "m"),
                     note);
     y += 22.0;
   }

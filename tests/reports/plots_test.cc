@@ -101,14 +101,16 @@ RunFolder SampleRun() {
   return run;
 }
 
+// Whether pixel p is within `tol` of colour c in each channel (ignoring alpha).
+bool NearColour(Color p, Color c, int tol = 12) {
+  return std::abs(p.r - c.r) <= tol && std::abs(p.g - c.g) <= tol && std::abs(p.b - c.b) <= tol;
+}
+
 // Pixels of `canvas` within `tol` of colour c (ignoring alpha).
 int CountColour(const Canvas& canvas, Color c, int tol = 12) {
   int n = 0;
   for (int y = 0; y < canvas.height(); ++y) {
-    for (int x = 0; x < canvas.width(); ++x) {
-      const Color p = canvas.At(x, y);
-      n += std::abs(p.r - c.r) <= tol && std::abs(p.g - c.g) <= tol && std::abs(p.b - c.b) <= tol;
-    }
+    for (int x = 0; x < canvas.width(); ++x) n += NearColour(canvas.At(x, y), c, tol);
   }
   return n;
 }
@@ -178,9 +180,7 @@ TEST(Plots, ErrorsPutAModeFarOffTheOthersOffScale) {
   const Color glio = ModeColor("glio");
   for (int y = 115; y < 390; ++y) {
     for (int x = 100; x < e.width() - 30; ++x) {
-      const Color p = e.At(x, y);
-      if (std::abs(p.r - glio.r) <= 12 && std::abs(p.g - glio.g) <= 12 &&
-          std::abs(p.b - glio.b) <= 12) {
+      if (NearColour(e.At(x, y), glio)) {
         top = std::min(top, y);
         bottom = std::max(bottom, y);
       }
