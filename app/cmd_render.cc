@@ -55,8 +55,12 @@ void Render(const RenderArgs& args) {
     harness::WriteScenePng(*scenario, *world, folder.truth, folder.estimates,
                            (fs::path(args.run_dir) / "scene.png").string());
   }
-  std::printf("redrew %s/trajectory.png, errors.png%s and index.html\n", args.run_dir.c_str(),
-              args.scene ? ", scene.png" : "");
+  // rpe.png is drawn only when a mode has RPE segments (a run long enough for them).
+  const bool rpe = fs::exists(fs::path(args.run_dir) / "rpe.png");
+  std::printf(
+      "redrew %s/trajectory.png, errors.png, error_map.png, poses.png, track.png%s%s and "
+      "index.html\n",
+      args.run_dir.c_str(), rpe ? ", rpe.png" : "", args.scene ? ", scene.png" : "");
 }
 
 }  // namespace

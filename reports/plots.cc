@@ -30,34 +30,36 @@ std::vector<Eigen::Vector2d> ToPixels(const MapView& view, const Trajectory& t) 
   return px;
 }
 
-Eigen::AlignedBox2d PlotBounds(const TrajectoryPlot& plot) {
-  Eigen::AlignedBox2d box;
-  const auto add = [&](const Trajectory& t) {
-    for (const Eigen::Vector3d& p : t.position_m) box.extend(p.head<2>());
-  };
-  add(plot.truth);
-  for (const auto& [mode, est] : plot.estimates) add(est);
-  if (plot.world != nullptr) {
-    for (const worlds::Tree& tree : plot.world->trees) {
-      const Eigen::Vector2d c = tree.base_m.head<2>();
-      box.extend(c + Eigen::Vector2d::Constant(tree.canopy_radius_m));
-      box.extend(c - Eigen::Vector2d::Constant(tree.canopy_radius_m));
-    }
-  }
-  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
-  box.extend(box.min() - Eigen::Vector2d(3, 3));
-  box.extend(box.max() + Eigen::Vector2d(3, 3));
-  return box;
+// The map's area in pixels: the bounds the view fits.
+Eigen::AlignedBox2d MapArea(const MapView& view) {
+  Eigen::AlignedBox2d area;
+  area.extend(view.ToPixel(view.bounds_m().min()));
+  area.extend(view.ToPixel(view.bounds_m().max()));
+  return area;
+}
+
+// A polyline clipped to the map's area (an estimate far off the map is drawn up to its edge).
+void DrawOnMap(Canvas& canvas,
+               const MapView& view,
+               const std::vector<Eigen::Vector2d>& px,
+               Color color,
+               double width_px) {
+  for (const auto& run : ClipPolyline(px, MapArea(view))) canvas.DrawPolyline(run, color, width_px);
 }
 
 // The trajectory legend: truth, estimates, GNSS states, outages, row-switch events.
-std::vector<LegendEntry> TrajectoryLegend(const TrajectoryPlot& plot) {
+std::vector<LegendEntry> TrajectoryLegend(const TrajectoryPlot& plot, const MapExtent& extent) {
   int events = 0;
   for (const auto& [mode, list] : plot.row_switches) events += static_cast<int>(list.size());
   std::vector<LegendEntry> legend = {{"ground truth", kTruthColor, LegendEntry::Kind::kLine}};
   int order = 0;
   for (const auto& [mode, est] : plot.estimates) {
-    legend.push_back({mode + " estimate", ModeColor(mode, order++), LegendEntry::Kind::kLine});
+    const std::size_t k = static_cast<std::size_t>(order);
+    const std::string label =
+        extent.off_map[k]
+            ? fmt::format("{} estimate (off the map: max {:.3g} m)", mode, extent.peak_m[k])
+            : mode + " estimate";
+    legend.push_back({label, ModeColor(mode, order++), LegendEntry::Kind::kLine});
   }
   if (!plot.gnss.empty()) {
     for (const char* s : {"fixed", "float", "single"}) {
@@ -103,6 +105,7 @@ void DrawRowSwitches(Canvas& canvas, const MapView& view, const TrajectoryPlot& 
     for (const RowSwitchEvent& e : list) {
       const Eigen::Vector2d p =
           view.ToPixel(est->position_m[NearestIndex(*est, e.t_start_s)].head<2>());
+      if (!MapArea(view).contains(p)) continue;
       canvas.StrokeCircle(p, 9.0, kSwitchColor, 3.0);
       canvas.DrawLine(p + Eigen::Vector2d(-5, -5), p + Eigen::Vector2d(5, 5), kSwitchColor, 2.5);
       canvas.DrawLine(p + Eigen::Vector2d(-5, 5), p + Eigen::Vector2d(5, -5), kSwitchColor, 2.5);
@@ -124,14 +127,15 @@ void DrawTrajectoryBody(Canvas& canvas,
     DrawOrchard(canvas, view, *plot.world, style);
   }
   DrawOutageBand(canvas, view, plot);
-  canvas.DrawPolyline(ToPixels(view, plot.truth), kTruthColor, 4.0);
+  DrawOnMap(canvas, view, ToPixels(view, plot.truth), kTruthColor, 4.0);
   int order = 0;
   for (const auto& [mode, est] : plot.estimates) {
-    canvas.DrawPolyline(ToPixels(view, est), ModeColor(mode, order++), 2.0);
+    DrawOnMap(canvas, view, ToPixels(view, est), ModeColor(mode, order++), 2.0);
   }
+  const Eigen::AlignedBox2d area = MapArea(view);
   for (const GnssPoint& g : plot.gnss) {
-    canvas.FillCircle(view.ToPixel(g.position_m.head<2>()), 2.0,
-                      GnssStateColor(g.state).WithAlpha(0.85));
+    const Eigen::Vector2d p = view.ToPixel(g.position_m.head<2>());
+    if (area.contains(p)) canvas.FillCircle(p, 2.0, GnssStateColor(g.state).WithAlpha(0.85));
   }
   DrawRowSwitches(canvas, view, plot);
   DrawScaleBar(canvas, view, margins.left_px + 10, canvas.height() - 18.0);
@@ -165,10 +169,58 @@ std::vector<TimeInterval> OutageIntervals(const RunReport& report) {
   return out;
 }
 
+MapExtent MapExtentOf(const worlds::World* world,
+                      const Trajectory& truth,
+                      const std::vector<std::pair<std::string, Trajectory>>& estimates,
+                      double pad_m) {
+  const auto extend = [](Eigen::AlignedBox2d* box, const Trajectory& t) {
+    for (const Eigen::Vector3d& p : t.position_m) {
+      if (p.allFinite()) box->extend(p.head<2>());
+    }
+  };
+  const auto area = [pad_m](const Eigen::AlignedBox2d& box) {
+    return (box.sizes() + Eigen::Vector2d::Constant(2.0 * pad_m)).prod();
+  };
+  Eigen::AlignedBox2d base;
+  extend(&base, truth);
+  if (world != nullptr) {
+    for (const worlds::Tree& tree : world->trees) {
+      const Eigen::Vector2d c = tree.base_m.head<2>();
+      base.extend(c + Eigen::Vector2d::Constant(tree.canopy_radius_m));
+      base.extend(c - Eigen::Vector2d::Constant(tree.canopy_radius_m));
+    }
+  }
+  MapExtent out;
+  for (const auto& [mode, est] : estimates) {
+    double peak = 0.0;
+    for (std::size_t i = 0; i < est.size() && !truth.empty(); ++i) {
+      const double e =
+          (est.position_m[i] - truth.position_m[NearestIndex(truth, est.t_s[i])]).norm();
+      if (std::isfinite(e)) peak = std::max(peak, e);
+    }
+    out.peak_m.push_back(peak);
+  }
+  const std::vector<bool> far = FarOffTheOthers(out.peak_m);
+  Eigen::AlignedBox2d box = base;
+  for (std::size_t k = 0; k < estimates.size(); ++k) {
+    Eigen::AlignedBox2d with = base;
+    extend(&with, estimates[k].second);
+    const bool off = far[k] && !base.isEmpty() && area(with) > 2.0 * area(base);
+    out.off_map.push_back(off);
+    if (!off) extend(&box, estimates[k].second);
+  }
+  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  box.extend(box.min() - Eigen::Vector2d::Constant(pad_m));
+  box.extend(box.max() + Eigen::Vector2d::Constant(pad_m));
+  out.bounds_m = box;
+  return out;
+}
+
 Canvas RenderTrajectory(const TrajectoryPlot& plot) {
   // Legend first: it gets its own column right of the map, so it never hides a trajectory.
   FigureFrame frame;
-  frame.legend = TrajectoryLegend(plot);
+  const MapExtent extent = MapExtentOf(plot.world, plot.truth, plot.estimates, 3.0);
+  frame.legend = TrajectoryLegend(plot, extent);
   frame.legend_layout = FigureFrame::LegendLayout::kColumn;
   double legend_w = 0.0;
   for (const LegendEntry& e : frame.legend) {
@@ -176,7 +228,7 @@ Canvas RenderTrajectory(const TrajectoryPlot& plot) {
   }
   legend_w += 64.0;
 
-  const Eigen::AlignedBox2d bounds = PlotBounds(plot);
+  const Eigen::AlignedBox2d& bounds = extent.bounds_m;
   MapMargins margins;
   margins.left_px = 30;
   margins.top_px = 70;

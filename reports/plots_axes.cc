@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace reports {
 
@@ -173,6 +174,36 @@ void DrawFrameTitleAndLegend(Canvas& canvas, const FigureFrame& frame) {
   } else {
     DrawLegendRow(canvas, frame.legend_px.x(), frame.legend_px.y(), frame.legend,
                   frame.legend_gap_px);
+  }
+}
+
+std::vector<bool> FarOffTheOthers(const std::vector<double>& peaks) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const double v : peaks) {
+    if (v > 0.0) smallest = std::min(smallest, v);
+  }
+  std::vector<bool> far(peaks.size(), false);
+  for (std::size_t k = 0; k < peaks.size(); ++k) {
+    far[k] = std::isfinite(smallest) && peaks[k] > kOffScaleRatio * smallest;
+  }
+  return far;
+}
+
+void DrawOffScaleNotes(Canvas& canvas,
+                       double x_px,
+                       double top_px,
+                       const std::vector<OffScaleNote>& notes,
+                       const std::string& what,
+                       const std::string& unit,
+                       TextAlign align) {
+  double y = top_px;
+  for (const OffScaleNote& n : notes) {
+    TextStyle style = PlotSmallStyle(n.color);
+    style.align = align;
+    style.background = true;
+    canvas.DrawText(x_px, y, fmt::format("{} {}: max {:.3g} {}", n.mode, what, n.peak, unit),
+                    style);
+    y += 22.0;
   }
 }
 

@@ -59,6 +59,32 @@ void DrawLegendRow(Canvas& canvas,
                    const std::vector<LegendEntry>& entries,
                    double gap_px);
 
+// A mode whose largest error (its peak) is more than this many times the smallest mode's is far
+// off the others: a figure draws it off its scale (clamped at the edge, or clipped to the map) and
+// names it with its peak. One mode far off (mode gnss dead-reckoning a 60 s outage on the IMU:
+// 107 m) flattened every other mode's centimetres to the axis; with it off scale the smallest
+// mode's peak spans at least a tenth of the scale.
+inline constexpr double kOffScaleRatio = 10.0;
+
+// Per mode, whether its peak is more than kOffScaleRatio times the smallest positive peak.
+std::vector<bool> FarOffTheOthers(const std::vector<double>& peaks);
+
+// A mode drawn off a figure's scale, for the note naming it.
+struct OffScaleNote {
+  std::string mode;
+  Color color;
+  double peak = 0.0;  // its largest value, in the unit of the note
+};
+// One line per mode from (x_px, top_px), aligned there (right: its top-right corner):
+// "<mode> <what>: max <peak> <unit>", on a light box over the lines it covers.
+void DrawOffScaleNotes(Canvas& canvas,
+                       double x_px,
+                       double top_px,
+                       const std::vector<OffScaleNote>& notes,
+                       const std::string& what,
+                       const std::string& unit,
+                       TextAlign align = TextAlign::kRight);
+
 // The frame of a figure: its canvas, title and legend. Render* functions fill one in, then
 // draw their axes and series as the body of DrawFigure.
 struct FigureFrame {

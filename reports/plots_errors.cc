@@ -24,13 +24,6 @@ struct ErrorsLayout {
   Axes strip;  // the x axis of the strip; top_px/bottom_px: its band
 };
 
-// A mode whose largest error is more than this many times the smallest mode's largest is drawn
-// off scale: clamped at the top of the panel and named with its largest error at its top right.
-// One mode far off (mode gnss dead-reckoning a 60 s outage on the IMU: 107 m) flattened every
-// other mode's centimetres to the axis; with it off scale the smallest mode's peak spans at least
-// a tenth of the panel.
-constexpr double kOffScaleRatio = 10.0;
-
 // The y range of one panel and the modes off its scale, from each mode's largest error.
 double PanelMax(const ErrorsPlot& plot,
                 const std::vector<std::string>& modes,
@@ -43,13 +36,10 @@ double PanelMax(const ErrorsPlot& plot,
     if (it != modes.end() && std::isfinite(v))
       peak[it - modes.begin()] = std::max(peak[it - modes.begin()], v);
   }
-  double smallest = std::numeric_limits<double>::infinity();
-  for (double v : peak) {
-    if (v > 0.0) smallest = std::min(smallest, v);
-  }
+  const std::vector<bool> far = FarOffTheOthers(peak);
   double m = 0.0;
   for (std::size_t k = 0; k < modes.size(); ++k) {
-    if (std::isfinite(smallest) && peak[k] > kOffScaleRatio * smallest) {
+    if (far[k]) {
       off_scale->emplace_back(k, peak[k]);
     } else {
       m = std::max(m, peak[k]);
@@ -121,15 +111,12 @@ void DrawErrorPanel(Canvas& canvas,
     }
     canvas.DrawPolyline(line, ModeColor(modes[k], static_cast<int>(k)), 2.0);
   }
-  double y = ax.top_px + 8.0;
+  std::vector<OffScaleNote> notes;
   for (const auto& [k, peak] : off_scale) {
-    TextStyle note = PlotSmallStyle(ModeColor(modes[k], static_cast<int>(k)));
-    note.align = TextAlign::kRight;
-    canvas.DrawText(ax.right_px - 10.0, y,
-                    fmt::format("{} off scale: max {:.3g} {}", modes[k], peak, rot ? "deg" : "m"),
-                    note);
-    y += 22.0;
+    notes.push_back({modes[k], ModeColor(modes[k], static_cast<int>(k)), peak});
   }
+  DrawOffScaleNotes(canvas, ax.right_px - 10.0, ax.top_px + 8.0, notes, "off scale",
+                    rot ? "deg" : "m");
 }
 
 // The GNSS-state strip: the first mode's receiver state against time, with the time axis.

@@ -88,7 +88,38 @@ std::vector<LegendEntry> ModeLegend(const RunFigures& f, bool truth) {
   return legend;
 }
 
-// One map panel: the orchard, the truth, the estimate coloured by error.
+// The modes drawn off one pose panel's scale: far off the others in their largest difference
+// from the truth at the same time (kOffScaleRatio; angles wrapped, in degrees), and reaching
+// further beyond the truth's range than the truth spans, so holding them would at least halve
+// the truth's share of the axis. `deviation`: each mode's largest difference.
+std::vector<bool> PosesOffScale(const RunFigures& f,
+                                const std::vector<double>& truth,
+                                const std::vector<std::vector<double>>& values,
+                                bool angle,
+                                std::vector<double>* deviation) {
+  deviation->assign(values.size(), 0.0);
+  std::vector<bool> off(values.size(), false);
+  if (truth.empty()) return off;
+  const auto [lo, hi] = std::minmax_element(truth.begin(), truth.end());
+  std::vector<double> beyond(values.size(), 0.0);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const Trajectory& est = f.estimates[k].second;
+    for (std::size_t i = 0; i < values[k].size() && i < est.size(); ++i) {
+      const double v = values[k][i];
+      double d = v - truth[NearestIndex(f.truth, est.t_s[i])];
+      if (angle) d = std::remainder(d, 360.0);
+      if (!std::isfinite(d)) continue;
+      (*deviation)[k] = std::max((*deviation)[k], std::abs(d));
+      beyond[k] = std::max({beyond[k], v - *hi, *lo - v});
+    }
+  }
+  const std::vector<bool> far = FarOffTheOthers(*deviation);
+  for (std::size_t k = 0; k < values.size(); ++k) off[k] = far[k] && beyond[k] > *hi - *lo;
+  return off;
+}
+
+// One map panel: the orchard, the truth, the estimate coloured by error, clipped to the map's
+// area (an estimate far off the map is drawn up to its edge).
 void DrawErrorPath(Canvas& canvas,
                    const MapView& view,
                    const RunFigures& f,
@@ -102,13 +133,20 @@ void DrawErrorPath(Canvas& canvas,
     style.labels = false;
     DrawOrchard(canvas, view, *f.world, style);
   }
+  Eigen::AlignedBox2d area;
+  area.extend(view.ToPixel(view.bounds_m().min()));
+  area.extend(view.ToPixel(view.bounds_m().max()));
   std::vector<Eigen::Vector2d> truth;
   for (const Eigen::Vector3d& p : f.truth.position_m) truth.push_back(view.ToPixel(p.head<2>()));
-  canvas.DrawPolyline(truth, kTruthColor.WithAlpha(0.5), 1.5);
+  for (const auto& run : ClipPolyline(truth, area)) {
+    canvas.DrawPolyline(run, kTruthColor.WithAlpha(0.5), 1.5);
+  }
   for (std::size_t i = 1; i < est.size() && i < e.norm_m.size(); ++i) {
-    canvas.DrawLine(view.ToPixel(est.position_m[i - 1].head<2>()),
-                    view.ToPixel(est.position_m[i].head<2>()), ErrorColor(e.norm_m[i], max_err),
-                    width_px);
+    double t0 = 0.0, t1 = 1.0;
+    const Eigen::Vector2d a = view.ToPixel(est.position_m[i - 1].head<2>());
+    const Eigen::Vector2d b = view.ToPixel(est.position_m[i].head<2>());
+    if (!ClipSegment(a, b, area, &t0, &t1)) continue;
+    canvas.DrawLine(a + t0 * (b - a), a + t1 * (b - a), ErrorColor(e.norm_m[i], max_err), width_px);
   }
 }
 
@@ -142,19 +180,25 @@ Color ErrorColor(double value, double max) {
 }
 
 Canvas RenderErrorMap(const RunFigures& f) {
-  // Bounds of the truth and every estimate; the colour scale shared by all panels.
-  Eigen::AlignedBox2d box;
-  for (const Eigen::Vector3d& p : f.truth.position_m) box.extend(p.head<2>());
+  // The map of the truth (MapExtentOf, without the orchard: the panels show the path, not the
+  // whole orchard); the colour scale shared by all panels,
+  // up to the largest error of the modes not far off the others (kOffScaleRatio), whose paths
+  // show their errors in full red.
+  const MapExtent extent = MapExtentOf(nullptr, f.truth, f.estimates, 2.0);
+  const Eigen::AlignedBox2d& box = extent.bounds_m;
   std::vector<TrackError> errors;
+  for (const auto& [mode, est] : f.estimates) errors.push_back(ComputeTrackError(f.truth, est));
+  const std::vector<bool> far = FarOffTheOthers(extent.peak_m);
   double max_err = 0.0;
-  for (const auto& [mode, est] : f.estimates) {
-    for (const Eigen::Vector3d& p : est.position_m) box.extend(p.head<2>());
-    errors.push_back(ComputeTrackError(f.truth, est));
-    for (const double v : errors.back().norm_m) max_err = std::max(max_err, v);
+  std::vector<OffScaleNote> off_scale;
+  for (std::size_t k = 0; k < errors.size(); ++k) {
+    if (far[k]) {
+      off_scale.push_back({f.estimates[k].first,
+                           ModeColor(f.estimates[k].first, static_cast<int>(k)), extent.peak_m[k]});
+    } else {
+      max_err = std::max(max_err, extent.peak_m[k]);
+    }
   }
-  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
-  box.extend(box.min() - Eigen::Vector2d(2, 2));
-  box.extend(box.max() + Eigen::Vector2d(2, 2));
   MapMargins m;
   m.left_px = 30;
   m.top_px = 50;
@@ -195,7 +239,11 @@ Canvas RenderErrorMap(const RunFigures& f) {
     panel.StrokeRect(std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()),
                      std::max(a.y(), b.y()), palette::kBlack, 2.0);
     panel.Blit(inset, f.width_px - inset_w - 10, 5);
-    panel.DrawText(36, 6, mode, PlotSmallStyle(ModeColor(mode, k)));
+    panel.DrawText(36, 6,
+                   extent.off_map[static_cast<std::size_t>(k)]
+                       ? fmt::format("{} (off the map: max {:.3g} m)", mode, e.norm_m[worst])
+                       : mode,
+                   PlotSmallStyle(ModeColor(mode, k)));
     canvas.Blit(panel, 0, static_cast<int>(y0));
   }
 
@@ -205,8 +253,15 @@ Canvas RenderErrorMap(const RunFigures& f) {
     canvas.FillRect(60 + i, bar_y, 61 + i, bar_y + 16, ErrorColor(i / 399.0 * max_err, max_err));
   }
   canvas.DrawText(60, bar_y + 20, "0 m", PlotSmallStyle());
-  canvas.DrawText(470, bar_y, fmt::format("{:.3f} m translation error (unaligned)", max_err),
-                  PlotSmallStyle());
+  const Eigen::Vector4d label = canvas.DrawText(
+      470, bar_y, fmt::format("{:.3f} m translation error (unaligned)", max_err), PlotSmallStyle());
+  // The modes beyond the scale, after its label: their errors above it are drawn red.
+  std::string beyond;
+  for (const OffScaleNote& note : off_scale) {
+    beyond += fmt::format("{}{} off scale: max {:.3g} m", beyond.empty() ? "" : "; ", note.mode,
+                          note.peak);
+  }
+  if (!beyond.empty()) canvas.DrawText(label.z() + 30.0, bar_y, beyond, PlotSmallStyle());
   return canvas;
 }
 
@@ -227,20 +282,33 @@ Canvas RenderPoses(const RunFigures& f) {
   };
   for (int c = 0; c < 6; ++c) {
     Axes ax = Panel(f.width_px, 100.0, 1440.0, c, 6, 50.0);
-    std::vector<double> all = component(f.truth, c);
-    for (const auto& [mode, est] : f.estimates) {
-      const std::vector<double> v = component(est, c);
-      all.insert(all.end(), v.begin(), v.end());
+    const std::vector<double> truth = component(f.truth, c);
+    std::vector<std::vector<double>> values;
+    for (const auto& [mode, est] : f.estimates) values.push_back(component(est, c));
+    std::vector<double> deviation;
+    const std::vector<bool> off = PosesOffScale(f, truth, values, c >= 3, &deviation);
+    std::vector<double> all = truth;
+    std::vector<OffScaleNote> notes;
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const std::string& mode = f.estimates[k].first;
+      if (!off[k]) {
+        all.insert(all.end(), values[k].begin(), values[k].end());
+        continue;
+      }
+      notes.push_back({mode, ModeColor(mode, static_cast<int>(k)), deviation[k]});
     }
     std::tie(ax.y_min, ax.y_max) = Range(all, false);
     ax.x_min = t0;
     ax.x_max = t1;
     ax.Draw(canvas, c == 5 ? "time [s]" : "", labels[c]);
-    DrawSeries(canvas, ax, f.truth.t_s, component(f.truth, c), kTruthColor, 3.0);
-    int order = 0;
-    for (const auto& [mode, est] : f.estimates) {
-      DrawSeries(canvas, ax, est.t_s, component(est, c), ModeColor(mode, order++), 1.8);
+    DrawSeries(canvas, ax, f.truth.t_s, truth, kTruthColor, 3.0);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const std::string& mode = f.estimates[k].first;
+      DrawSeries(canvas, ax, f.estimates[k].second.t_s, values[k],
+                 ModeColor(mode, static_cast<int>(k)), 1.8);
     }
+    DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 8.0, notes,
+                      "off scale (from the truth)", c >= 3 ? "deg" : "m", TextAlign::kLeft);
   }
   DrawLegend(canvas, f.width_px - 30.0, 40.0, ModeLegend(f, true));
   return canvas;
@@ -250,12 +318,31 @@ Canvas RenderTrack(const RunFigures& f) {
   Canvas canvas(f.width_px, 900, palette::kWhite);
   canvas.DrawText(110, 18, f.title + ": along-track and lateral error", PlotTitleStyle());
   const auto [t0, t1] = TimeRange(f.truth);
+  // Both panels share one range, of the modes not far off the others in their largest along-track
+  // or lateral error (kOffScaleRatio); those are clamped at the edge and named.
   std::vector<TrackError> errors;
-  std::vector<double> all;
+  std::vector<double> peaks;
   for (const auto& [mode, est] : f.estimates) {
     errors.push_back(ComputeTrackError(f.truth, est));
-    all.insert(all.end(), errors.back().along_m.begin(), errors.back().along_m.end());
-    all.insert(all.end(), errors.back().lateral_m.begin(), errors.back().lateral_m.end());
+    double peak = 0.0;
+    for (const auto* v : {&errors.back().along_m, &errors.back().lateral_m}) {
+      for (const double x : *v) {
+        if (std::isfinite(x)) peak = std::max(peak, std::abs(x));
+      }
+    }
+    peaks.push_back(peak);
+  }
+  const std::vector<bool> far = FarOffTheOthers(peaks);
+  std::vector<double> all;
+  std::vector<OffScaleNote> notes;
+  for (std::size_t k = 0; k < errors.size(); ++k) {
+    if (far[k]) {
+      notes.push_back(
+          {f.estimates[k].first, ModeColor(f.estimates[k].first, static_cast<int>(k)), peaks[k]});
+      continue;
+    }
+    all.insert(all.end(), errors[k].along_m.begin(), errors[k].along_m.end());
+    all.insert(all.end(), errors[k].lateral_m.begin(), errors[k].lateral_m.end());
   }
   const auto [lo, hi] = Range(all, false);
   for (int panel = 0; panel < 2; ++panel) {
@@ -289,6 +376,8 @@ Canvas RenderTrack(const RunFigures& f) {
       DrawSeries(canvas, ax, e.t_s, panel == 0 ? e.along_m : e.lateral_m,
                  ModeColor(f.estimates[k].first, order++), 1.8);
     }
+    DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 20.0, notes, "off scale", "m",
+                      TextAlign::kLeft);
   }
   std::vector<LegendEntry> legend = ModeLegend(f, false);
   legend.push_back({"headland", kHeadlandColor, LegendEntry::Kind::kBox});
@@ -301,13 +390,27 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
   Canvas canvas(f.width_px, 700, palette::kWhite);
   canvas.DrawText(110, 18, f.title + ": relative translation error by path length",
                   PlotTitleStyle());
+  // The scale holds the modes not far off the others in their largest RPE (kOffScaleRatio);
+  // those are clamped at the top and named.
   std::vector<double> lengths;
-  double top = 0.0;
+  std::vector<double> peaks;
   for (const auto& [mode, r] : f.report->runs) {
+    peaks.push_back(0.0);
     for (const RpeSegment& s : r.rpe_segments) {
       if (std::find(lengths.begin(), lengths.end(), s.length_m) == lengths.end())
         lengths.push_back(s.length_m);
-      top = std::max(top, s.max);
+      if (std::isfinite(s.max)) peaks.back() = std::max(peaks.back(), s.max);
+    }
+  }
+  const std::vector<bool> far = FarOffTheOthers(peaks);
+  double top = 0.0;
+  std::vector<OffScaleNote> notes;
+  for (std::size_t k = 0; k < peaks.size(); ++k) {
+    const std::string& mode = f.report->runs[k].first;
+    if (far[k]) {
+      notes.push_back({mode, ModeColor(mode, static_cast<int>(k)), peaks[k]});
+    } else {
+      top = std::max(top, peaks[k]);
     }
   }
   std::sort(lengths.begin(), lengths.end());
@@ -337,13 +440,16 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
       ++k;
       for (const RpeSegment& s : r.rpe_segments) {
         if (s.length_m != lengths[g]) continue;
-        canvas.DrawLine(ax.P(xm, s.min), ax.P(xm, s.max), c, 2.0);
-        canvas.FillRect(ax.X(x0), ax.Y(s.q3), ax.X(x1), ax.Y(s.q1), c.WithAlpha(0.35));
-        canvas.StrokeRect(ax.X(x0), ax.Y(s.q3), ax.X(x1), ax.Y(s.q1), c, 2.0);
-        canvas.DrawLine(ax.P(x0, s.median), ax.P(x1, s.median), c, 3.5);
+        const auto y = [&](double v) { return ax.Clamped(xm, v).y(); };
+        canvas.DrawLine({ax.X(xm), y(s.min)}, {ax.X(xm), y(s.max)}, c, 2.0);
+        canvas.FillRect(ax.X(x0), y(s.q3), ax.X(x1), y(s.q1), c.WithAlpha(0.35));
+        canvas.StrokeRect(ax.X(x0), y(s.q3), ax.X(x1), y(s.q1), c, 2.0);
+        canvas.DrawLine({ax.X(x0), y(s.median)}, {ax.X(x1), y(s.median)}, c, 3.5);
       }
     }
   }
+  DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 8.0, notes, "off scale", "m",
+                    TextAlign::kLeft);
   std::vector<LegendEntry> legend;
   int k = 0;
   for (const auto& [mode, r] : f.report->runs) legend.push_back({mode, ModeColor(mode, k++)});

@@ -1,5 +1,6 @@
 // sweep.png: the first outage's max error and recovery time of every run against the swept
-// value, per mode the median over the runs and the 10-90 % band.
+// value, per mode the median over the runs and the 10-90 % band; a mode far off the others in max
+// error is clamped at the top of its panel and named (kOffScaleRatio).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,8 +21,9 @@ struct SweepGroups {
   std::map<std::string, std::map<double, std::vector<const SweepPoint*>>> by_mode;
   double x0 = std::numeric_limits<double>::infinity();
   double x1 = -std::numeric_limits<double>::infinity();
-  double max_err = 0.0;
+  double max_err = 0.0;  // of the modes on the max-error panel's scale
   double max_rec = 0.0;
+  std::vector<OffScaleNote> off_scale;  // max-error panel: modes far off the others, clamped
 };
 
 SweepGroups GroupSweep(const SweepPlot& plot) {
@@ -31,8 +33,23 @@ SweepGroups GroupSweep(const SweepPlot& plot) {
     g.by_mode[p.mode][p.x].push_back(&p);
     g.x0 = std::min(g.x0, p.x);
     g.x1 = std::max(g.x1, p.x);
-    g.max_err = std::max(g.max_err, p.max_error_m);
     if (p.recovery_s) g.max_rec = std::max(g.max_rec, *p.recovery_s);
+  }
+  // A mode far off the others in max error (gnss dead-reckoning the outages on the IMU) is
+  // clamped at the top, so the others' errors stay readable (kOffScaleRatio).
+  std::vector<double> peaks(g.modes.size(), 0.0);
+  for (const SweepPoint& p : plot.points) {
+    const std::size_t k = static_cast<std::size_t>(
+        std::find(g.modes.begin(), g.modes.end(), p.mode) - g.modes.begin());
+    if (std::isfinite(p.max_error_m)) peaks[k] = std::max(peaks[k], p.max_error_m);
+  }
+  const std::vector<bool> far = FarOffTheOthers(peaks);
+  for (std::size_t k = 0; k < g.modes.size(); ++k) {
+    if (far[k]) {
+      g.off_scale.push_back({g.modes[k], ModeColor(g.modes[k], static_cast<int>(k)), peaks[k]});
+    } else {
+      g.max_err = std::max(g.max_err, peaks[k]);
+    }
   }
   if (!(g.x1 > g.x0)) {
     g.x0 -= 1.0;
@@ -70,13 +87,13 @@ void DrawSweepSeries(Canvas& canvas,
       }
       const double y = rec ? *p->recovery_s : p->max_error_m;
       v.push_back(y);
-      canvas.FillCircle(ax.P(x, y), 3.5, c.WithAlpha(0.5));
+      canvas.FillCircle(ax.Clamped(x, y), 3.5, c.WithAlpha(0.5));
     }
     if (v.empty()) continue;
     std::sort(v.begin(), v.end());
-    median.push_back(ax.P(x, Quantile(v, 0.5)));
-    lo.push_back(ax.P(x, Quantile(v, 0.1)));
-    hi.push_back(ax.P(x, Quantile(v, 0.9)));
+    median.push_back(ax.Clamped(x, Quantile(v, 0.5)));
+    lo.push_back(ax.Clamped(x, Quantile(v, 0.1)));
+    hi.push_back(ax.Clamped(x, Quantile(v, 0.9)));
   }
   if (median.size() > 1) {
     std::vector<Eigen::Vector2d> band = hi;
@@ -125,6 +142,10 @@ Canvas RenderSweep(const SweepPlot& plot) {
       for (std::size_t k = 0; k < groups.modes.size(); ++k) {
         DrawSweepSeries(canvas, ax, groups.by_mode.at(groups.modes[k]),
                         ModeColor(groups.modes[k], static_cast<int>(k)), rec);
+      }
+      if (!rec) {
+        DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 8.0, groups.off_scale, "off scale",
+                          "m", TextAlign::kLeft);
       }
     }
   });

@@ -17,11 +17,13 @@ namespace {
 // Coverage (0..1) of the pixels of a box of the canvas.
 class Mask {
  public:
+  // Coordinates far outside the canvas (or not numbers) give an empty or edge mask, never an
+  // out-of-range cast.
   Mask(const Canvas& canvas, double x0, double y0, double x1, double y1) {
-    x0_ = std::max(0, static_cast<int>(std::floor(x0)));
-    y0_ = std::max(0, static_cast<int>(std::floor(y0)));
-    const int x_end = std::min(canvas.width(), static_cast<int>(std::ceil(x1)) + 1);
-    const int y_end = std::min(canvas.height(), static_cast<int>(std::ceil(y1)) + 1);
+    x0_ = std::max(0, Pixel(std::floor(x0), canvas.width()));
+    y0_ = std::max(0, Pixel(std::floor(y0), canvas.height()));
+    const int x_end = std::min(canvas.width(), Pixel(std::ceil(x1), canvas.width()) + 1);
+    const int y_end = std::min(canvas.height(), Pixel(std::ceil(y1), canvas.height()) + 1);
     w_ = std::max(0, x_end - x0_);
     h_ = std::max(0, y_end - y0_);
     cov_.assign(static_cast<std::size_t>(w_) * h_, 0.0f);
@@ -30,6 +32,11 @@ class Mask {
   int y0() const { return y0_; }
   int w() const { return w_; }
   int h() const { return h_; }
+  // v as a pixel index, clamped to [-1, n + 1]; NaN gives -1.
+  static int Pixel(double v, int n) {
+    if (!(v >= -1.0)) return -1;
+    return v > n + 1.0 ? n + 1 : static_cast<int>(v);
+  }
   float& At(int x, int y) { return cov_[static_cast<std::size_t>(y - y0_) * w_ + (x - x0_)]; }
   void Max(int x, int y, double c) {
     float& v = At(x, y);
@@ -75,6 +82,13 @@ void StrokeSegment(const Eigen::Vector2d& a,
       if (c > 0.0) mask->Max(x, y, c);
     }
   }
+}
+
+// The canvas grown by `pad` pixels on every side: strokes are clipped to it before they are
+// rasterised, so a point millions of pixels away costs no more than one at the edge.
+Eigen::AlignedBox2d PaddedCanvas(const Canvas& canvas, double pad) {
+  return Eigen::AlignedBox2d(Eigen::Vector2d(-pad, -pad),
+                             Eigen::Vector2d(canvas.width() + pad, canvas.height() + pad));
 }
 
 Mask BoxMask(const Canvas& canvas, const std::vector<Eigen::Vector2d>& points, double pad) {
@@ -182,11 +196,22 @@ void Canvas::DrawPolyline(const std::vector<Eigen::Vector2d>& points,
                           double width_px,
                           bool closed) {
   if (points.empty()) return;
-  Mask mask = BoxMask(*this, points, width_px + 2.0);
-  for (std::size_t i = 0; i + 1 < points.size(); ++i)
-    StrokeSegment(points[i], points[i + 1], width_px, &mask);
-  if (points.size() == 1) StrokeSegment(points[0], points[0], width_px, &mask);
-  if (closed && points.size() > 2) StrokeSegment(points.back(), points.front(), width_px, &mask);
+  const Eigen::AlignedBox2d area = PaddedCanvas(*this, width_px + 2.0);
+  std::vector<Eigen::Vector2d> clipped;  // the visible part of each segment, as pairs
+  const auto add = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    double t0 = 0.0, t1 = 1.0;
+    if (!ClipSegment(a, b, area, &t0, &t1)) return;
+    clipped.push_back(a + t0 * (b - a));
+    clipped.push_back(a + t1 * (b - a));
+  };
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) add(points[i], points[i + 1]);
+  if (points.size() == 1) add(points[0], points[0]);
+  if (closed && points.size() > 2) add(points.back(), points.front());
+  if (clipped.empty()) return;
+  Mask mask = BoxMask(*this, clipped, width_px + 2.0);
+  for (std::size_t i = 0; i + 1 < clipped.size(); i += 2) {
+    StrokeSegment(clipped[i], clipped[i + 1], width_px, &mask);
+  }
   mask.Composite(this, color);
 }
 
@@ -196,21 +221,34 @@ void Canvas::DrawDashedPolyline(const std::vector<Eigen::Vector2d>& points,
                                 double dash_px,
                                 double gap_px) {
   if (points.size() < 2 || dash_px <= 0.0) return;
-  Mask mask = BoxMask(*this, points, width_px + 2.0);
+  const Eigen::AlignedBox2d area = PaddedCanvas(*this, width_px + 2.0);
+  std::vector<Eigen::Vector2d> visible;
+  for (const Eigen::Vector2d& p : points)
+    visible.push_back(p.cwiseMax(area.min()).cwiseMin(area.max()));
+  Mask mask = BoxMask(*this, visible, width_px + 2.0);
   const double period = dash_px + std::max(0.0, gap_px);
   double phase = 0.0;  // arc length into the current period
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
     const Eigen::Vector2d a = points[i], d = points[i + 1] - points[i];
     const double len = d.norm();
-    double s = 0.0;
-    while (s < len) {
+    double t0 = 0.0, t1 = 1.0;
+    if (!ClipSegment(points[i], points[i + 1], area, &t0, &t1)) {
+      if (std::isfinite(len)) phase = std::fmod(phase + len, period);
+      continue;
+    }
+    // The dashes keep their phase across the part outside the canvas.
+    phase = std::fmod(phase + t0 * len, period);
+    double s = t0 * len;
+    const double end = t1 * len;
+    while (s < end) {
       const bool on = phase < dash_px;
-      const double step = std::min(len - s, (on ? dash_px : period) - phase);
+      const double step = std::min(end - s, (on ? dash_px : period) - phase);
       if (on) StrokeSegment(a + d * (s / len), a + d * ((s + step) / len), width_px, &mask);
       s += step;
       phase += step;
       if (phase >= period - 1e-12) phase = 0.0;
     }
+    phase = std::fmod(phase + (len - end), period);
   }
   mask.Composite(this, color);
 }
@@ -338,6 +376,58 @@ Canvas ReadPng(const std::string& path) {
     }
   }
   return canvas;
+}
+
+bool ClipSegment(const Eigen::Vector2d& a,
+                 const Eigen::Vector2d& b,
+                 const Eigen::AlignedBox2d& box,
+                 double* t0,
+                 double* t1) {
+  // Liang-Barsky: a + t (b - a) is inside the box where every edge's p t <= q.
+  if (!a.allFinite() || !b.allFinite() || box.isEmpty()) return false;
+  const Eigen::Vector2d d = b - a;
+  double lo = 0.0, hi = 1.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double p[2] = {-d[axis], d[axis]};
+    const double q[2] = {a[axis] - box.min()[axis], box.max()[axis] - a[axis]};
+    for (int k = 0; k < 2; ++k) {
+      if (p[k] == 0.0) {
+        if (q[k] < 0.0) return false;  // parallel to this edge and outside it
+        continue;
+      }
+      const double t = q[k] / p[k];
+      if (p[k] < 0.0) {
+        lo = std::max(lo, t);
+      } else {
+        hi = std::min(hi, t);
+      }
+    }
+  }
+  if (lo > hi) return false;
+  *t0 = lo;
+  *t1 = hi;
+  return true;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> ClipPolyline(const std::vector<Eigen::Vector2d>& points,
+                                                       const Eigen::AlignedBox2d& box) {
+  std::vector<std::vector<Eigen::Vector2d>> runs;
+  if (points.size() == 1 && points[0].allFinite() && box.contains(points[0]))
+    runs.push_back(points);
+  bool open = false;  // the last run ends where the previous segment left off, inside the box
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d& a = points[i];
+    const Eigen::Vector2d& b = points[i + 1];
+    double t0 = 0.0, t1 = 1.0;
+    if (!ClipSegment(a, b, box, &t0, &t1)) {
+      open = false;
+      continue;
+    }
+    if (!open || t0 > 0.0) runs.push_back({a + t0 * (b - a)});
+    runs.back().push_back(t1 < 1.0 ? Eigen::Vector2d(a + t1 * (b - a)) : b);
+    open = t1 >= 1.0;
+  }
+  return runs;
 }
 
 }  // namespace reports

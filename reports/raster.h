@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -115,6 +116,18 @@ class Canvas {
   int height_;
   std::vector<std::uint8_t> rgba_;
 };
+
+// The part of segment a-b inside `box` (Liang-Barsky): a + t (b - a) for t in [*t0, *t1], within
+// [0, 1]. False when the segment misses the box or an end is not finite.
+bool ClipSegment(const Eigen::Vector2d& a,
+                 const Eigen::Vector2d& b,
+                 const Eigen::AlignedBox2d& box,
+                 double* t0,
+                 double* t1);
+// The runs of `points` inside `box`: a polyline that leaves the box and comes back is two runs,
+// each ending on the box's edge where it crosses it.
+std::vector<std::vector<Eigen::Vector2d>> ClipPolyline(const std::vector<Eigen::Vector2d>& points,
+                                                       const Eigen::AlignedBox2d& box);
 
 // Width and height in pixels of `text` drawn at `scale` (without background padding).
 Eigen::Vector2d TextSize(const std::string& text, double scale);

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "common/units.h"
+#include "reports/plots.h"
 
 using glio::units::kPi;
 
@@ -89,6 +91,81 @@ TEST(PlotsRun, FiguresShowTheErrorsAndTheBoxes) {
   for (const char* png : {"error_map.png", "poses.png", "track.png", "rpe.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + png)) << png;
   }
+}
+
+// Rows y0..y1 of `c` that hold a pixel near `colour`: the last such row minus the first (0 when
+// none).
+int RowSpan(const Canvas& c, Color colour, int y0, int y1) {
+  int top = y1, bottom = y0;
+  for (int y = y0; y < y1 && y < c.height(); ++y) {
+    for (int x = 0; x < c.width(); ++x) {
+      const Color p = c.At(x, y);
+      if (std::abs(p.r - colour.r) < 20 && std::abs(p.g - colour.g) < 20 &&
+          std::abs(p.b - colour.b) < 20) {
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+      }
+    }
+  }
+  return std::max(0, bottom - top);
+}
+
+// A mode far off the others (gnss dead-reckoning an outage: 500 m against glio's 0.1 m) is drawn
+// off every figure's scale, so glio stays readable: the maps keep the truth's bounds and colour
+// glio's worst error red, and glio's error spans the track, pose and RPE panels.
+TEST(PlotsRun, AModeFarOffTheOthersLeavesTheFiguresReadable) {
+  Trajectory gt = AlongY().first;
+  Trajectory glio = gt, gnss = gt;
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    glio.position_m[i].x() += 0.0005 * static_cast<double>(i);  // 0 -> 0.1 m to the right
+    if (i > 100) gnss.position_m[i].x() += 0.05 * std::pow(static_cast<double>(i - 100), 2.0);
+  }
+  RunFigures alone;
+  alone.title = "glio alone";
+  alone.truth = gt;
+  alone.estimates = {{"glio", glio}};
+  RunFigures both = alone;
+  both.title = "glio and gnss";
+  both.estimates.emplace_back("gnss", gnss);
+  RunReport report;
+  ModeReport g, n;
+  g.rpe_segments = {{10.0, 5, 0.1, 0.2, 0.3, 0.4, 0.6}};
+  n.rpe_segments = {{10.0, 5, 10.0, 50.0, 100.0, 200.0, 400.0}};
+  report.runs = {{"glio", g}, {"gnss", n}};
+  both.report = &report;
+  const Color blue{31, 120, 181, 255};
+
+  // error_map.png: one panel per mode, each as tall as glio's alone (the same bounds), glio's
+  // worst error red on its own panel.
+  const Canvas map_alone = RenderErrorMap(alone);
+  const Canvas map = RenderErrorMap(both);
+  const int panel_h = (map.height() - 160) / 2;
+  EXPECT_EQ(panel_h, map_alone.height() - 160);
+  int red = 0;
+  const Color worst = ErrorColor(1.0, 1.0);
+  for (int y = 70; y < 70 + panel_h; ++y) {  // glio's panel
+    for (int x = 0; x < map.width(); ++x) {
+      const Color p = map.At(x, y);
+      red += std::abs(p.r - worst.r) < 30 && std::abs(p.g - worst.g) < 30 &&
+             std::abs(p.b - worst.b) < 30;
+    }
+  }
+  EXPECT_GT(red, 50);
+
+  // trajectory.png: the same map as without gnss.
+  TrajectoryPlot tp;
+  tp.truth = gt;
+  tp.estimates = alone.estimates;
+  const int height_alone = RenderTrajectory(tp).height();
+  tp.estimates = both.estimates;
+  EXPECT_EQ(RenderTrajectory(tp).height(), height_alone);
+
+  // track.png: glio's lateral error (0 -> -0.1 m) spans the lower panel (rows 505-830).
+  EXPECT_GT(RowSpan(RenderTrack(both), blue, 505, 830), 150);
+  // poses.png: glio's x (0 -> 0.1 m) spans the x panel (rows 100-281).
+  EXPECT_GT(RowSpan(RenderPoses(both), blue, 100, 282), 100);
+  // rpe.png: glio's whisker (0.1 -> 0.6 m) spans most of the panel (rows 110-620).
+  EXPECT_GT(RowSpan(RenderRpeBoxes(both), blue, 110, 620), 250);
 }
 
 TEST(PlotsRun, NoTruthDrawsWithoutErrors) {

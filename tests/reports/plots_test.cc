@@ -192,6 +192,34 @@ TEST(Plots, ErrorsPutAModeFarOffTheOthersOffScale) {
   e.WritePng(std::string(GLIO_BINARY_DIR) + "/plots_test_errors_off_scale.png");
 }
 
+// The same for sweep.png: gnss's max error through outages of 10-60 s (metres growing with the
+// square of the outage) is clamped at the top of the max-error panel, and glio's median line
+// spans the panel.
+TEST(Plots, SweepPutsAModeFarOffTheOthersOffScale) {
+  SweepPlot sp;
+  sp.title = "sweep off scale";
+  for (double x : {10.0, 20.0, 40.0, 60.0}) {
+    for (int seed = 0; seed < 3; ++seed) {
+      sp.points.push_back({"glio", x, 0.02 + 0.002 * x + 0.01 * seed, 1.0, 0.03});
+      sp.points.push_back({"gnss", x, 0.03 * x * x, 1.0, 0.5});
+    }
+  }
+  const Canvas s = RenderSweep(sp);
+  // The max-error panel: x 100-825, y 120-720.
+  int top = s.height(), bottom = 0;
+  for (int y = 125; y < 715; ++y) {
+    for (int x = 105; x < 820; ++x) {
+      if (NearColour(s.At(x, y), ModeColor("glio"))) {
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+      }
+    }
+  }
+  EXPECT_GT(bottom - top, 200) << "glio spans rows " << top << "-" << bottom;
+  EXPECT_GT(CountColour(s, ModeColor("gnss")), 100);  // still drawn, at the top
+  s.WritePng(std::string(GLIO_BINARY_DIR) + "/plots_test_sweep_off_scale.png");
+}
+
 TEST(RunFolderIo, WritesEveryFileAndRendersBack) {
   const worlds::World world = SmallWorld();
   const std::string dir = std::string(GLIO_BINARY_DIR) + "/plots_test_run";

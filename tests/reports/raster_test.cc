@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -79,6 +80,58 @@ TEST(RasterTest, DashedLinesLeaveGaps) {
   EXPECT_LT(c.At(5, 10).r, 100);
   EXPECT_EQ(c.At(15, 10), palette::kWhite);
   EXPECT_LT(c.At(25, 10).r, 100);
+}
+
+// A line to a point far off the canvas (an estimate that diverged: 1e12 px at map scale) is
+// drawn where it crosses the canvas, on the same pixels as the line to its edge, and a dashed
+// line keeps its dash phase across the part cut away.
+TEST(RasterTest, StrokesFarOffTheCanvasAreClippedToIt) {
+  Canvas far(100, 100, palette::kWhite);
+  far.DrawLine({50.0, 50.0}, {50.0 + 1e12, 50.0}, palette::kBlack, 3.0);
+  Canvas near(100, 100, palette::kWhite);
+  near.DrawLine({50.0, 50.0}, {105.0, 50.0}, palette::kBlack, 3.0);
+  EXPECT_EQ(far.rgba(), near.rgba());
+  EXPECT_LT(far.At(99, 50).r, 128);
+  // Both ends far off, crossing the canvas: drawn across it.
+  Canvas across(100, 100, palette::kWhite);
+  across.DrawPolyline({{-1e12, 20.0}, {1e12, 20.0}, {1e12, 1e12}}, palette::kBlack, 2.0);
+  EXPECT_LT(across.At(0, 20).r, 128);
+  EXPECT_LT(across.At(99, 20).r, 128);
+  EXPECT_EQ(across.At(50, 60), palette::kWhite);
+  // Dashes from x = -1e6 px: the period is 20 px, so the canvas shows the same dashes as a line
+  // from x = -20.
+  Canvas dashed_far(120, 20, palette::kWhite);
+  dashed_far.DrawDashedPolyline({{-1e6, 10}, {120, 10}}, palette::kBlack, 2.0, 10.0, 10.0);
+  Canvas dashed(120, 20, palette::kWhite);
+  dashed.DrawDashedPolyline({{-20, 10}, {120, 10}}, palette::kBlack, 2.0, 10.0, 10.0);
+  EXPECT_EQ(dashed_far.rgba(), dashed.rgba());
+  EXPECT_LT(dashed.At(5, 10).r, 100);
+  EXPECT_EQ(dashed.At(15, 10), palette::kWhite);
+  // A circle far off draws nothing.
+  Canvas circle(50, 50, palette::kWhite);
+  circle.FillCircle({-1e15, 3e15}, 5.0, palette::kBlack);
+  EXPECT_EQ(CountNonBackground(circle, palette::kWhite), 0);
+}
+
+// A polyline that leaves a box and comes back is two runs, each ending on the box's edge.
+TEST(RasterTest, ClipPolylineSplitsAtTheBoxEdges) {
+  const Eigen::AlignedBox2d box(Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 10));
+  const auto runs = ClipPolyline({{2, 5}, {4, 5}, {20, 5}, {20, 8}, {6, 8}, {5, 9}}, box);
+  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(runs[0].size(), 3u);
+  EXPECT_TRUE(runs[0][1].isApprox(Eigen::Vector2d(4, 5)));
+  EXPECT_TRUE(runs[0][2].isApprox(Eigen::Vector2d(10, 5)));
+  ASSERT_EQ(runs[1].size(), 3u);
+  EXPECT_TRUE(runs[1][0].isApprox(Eigen::Vector2d(10, 8)));
+  EXPECT_TRUE(runs[1][2].isApprox(Eigen::Vector2d(5, 9)));
+  // Wholly outside, or through a non-finite point: nothing of it.
+  EXPECT_TRUE(ClipPolyline({{20, 20}, {30, 5}}, box).empty());
+  EXPECT_TRUE(ClipPolyline({{5, 5}, {std::nan(""), 5}}, box).empty());
+  // A segment crossing the box with both ends outside.
+  const auto crossing = ClipPolyline({{-5, 5}, {15, 5}}, box);
+  ASSERT_EQ(crossing.size(), 1u);
+  EXPECT_TRUE(crossing[0][0].isApprox(Eigen::Vector2d(0, 5)));
+  EXPECT_TRUE(crossing[0][1].isApprox(Eigen::Vector2d(10, 5)));
 }
 
 TEST(RasterTest, TextDrawsPixelsInsideItsExtent) {
