@@ -93,11 +93,11 @@ bool RegistrationDisagreesWithGnss(const Eigen::Vector3d& delta_registration_m,
 
 void EnuAlignment::Reset() { *this = EnuAlignment(); }
 
-void EnuAlignment::AddPair(const Eigen::Vector3d& p_enu_antenna,
+void EnuAlignment::AddPair(double t_s,
+                           const Eigen::Vector3d& p_enu_antenna,
                            const Eigen::Vector3d& p_world_antenna,
                            double sigma_m,
-                           double baseline_m,
-                           double freeze_m) {
+                           const EnuAlignmentLimits& limits) {
   if (frozen_) return;
   if (!has_translation_) {
     // Eq. (4): origin of G aligned with the antenna's world position at the first healthy fix.
@@ -109,44 +109,85 @@ void EnuAlignment::AddPair(const Eigen::Vector3d& p_enu_antenna,
     track_length_m_ =
         std::max(track_length_m_, (p_world_antenna - world_.front()).head<2>().norm());
   }
+  t_s_.push_back(t_s);
   enu_.push_back(p_enu_antenna);
   world_.push_back(p_world_antenna);
   weight_.push_back(1.0 / std::max(1e-6, sigma_m * sigma_m));
-  if (track_length_m_ >= baseline_m) Solve();
-  if (has_yaw_ && track_length_m_ >= freeze_m) {
+  if (track_length_m_ >= limits.baseline_m) Solve(limits.latency_sigma_s);
+  if (has_yaw_ && track_length_m_ >= limits.freeze_m) {
     frozen_ = true;
+    t_s_.clear();
     enu_.clear();
     world_.clear();
     weight_.clear();
   }
 }
 
-void EnuAlignment::Solve() {
-  // Weighted 2-D Kabsch: yaw maximising sum w (R g_i) . w_i over centred tracks, then the
-  // translation that maps the weighted centroid of G onto that of W (z as a plain offset).
+void EnuAlignment::Solve(double latency_sigma_s) {
+  // The odometry antenna's velocity at each fix (central differences of the track; 0 where the
+  // stamps do not advance).
+  const std::size_t n = enu_.size();
+  std::vector<Eigen::Vector3d> v(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < n && n > 1; ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1;
+    const std::size_t b = std::min(n - 1, i + 1);
+    const double dt = t_s_[b] - t_s_[a];
+    if (dt > 1e-6) v[i] = (world_[b] - world_[a]) / dt;
+  }
   double sw = 0.0;
-  Eigen::Vector3d cg = Eigen::Vector3d::Zero();
-  Eigen::Vector3d cw = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < enu_.size(); ++i) {
-    sw += weight_[i];
-    cg += weight_[i] * enu_[i];
-    cw += weight_[i] * world_[i];
+  for (const double w : weight_) sw += w;
+  sigma_m_ = std::sqrt(static_cast<double>(n) / sw);
+  // A fix stamped t_i is the antenna at t_i - L: R g_i + t = w_i - v_i L. Alternately: the yaw by
+  // a weighted 2-D Kabsch of the centred G track onto the centred W track taken back by the
+  // latency, then the translation and the latency given the yaw, by weighted least squares with
+  // the latency's prior N(0, latency_sigma_s^2) (z is a plain offset). Three rounds: the yaw
+  // hardly depends on the latency (a trail along a straight track does not turn it).
+  const bool with_latency = latency_sigma_s > 0.0;
+  double latency = 0.0;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (int round = 0; round < 3; ++round) {
+    Eigen::Vector3d cg = Eigen::Vector3d::Zero();
+    Eigen::Vector3d cw = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      cg += weight_[i] * enu_[i];
+      cw += weight_[i] * (world_[i] - v[i] * latency);
+    }
+    cg /= sw;
+    cw /= sw;
+    double s_cos = 0.0;
+    double s_sin = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d g = (enu_[i] - cg).head<2>();
+      const Eigen::Vector2d w = (world_[i] - v[i] * latency - cw).head<2>();
+      s_cos += weight_[i] * (g.x() * w.x() + g.y() * w.y());
+      s_sin += weight_[i] * (g.x() * w.y() - g.y() * w.x());
+    }
+    yaw_rad_ = std::atan2(s_sin, s_cos);
+    R = Eigen::AngleAxisd(yaw_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    if (!with_latency) {
+      t = cw - R * cg;
+      break;
+    }
+    // (t, L): w_i - R g_i = t + v_i L.
+    Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Matrix<double, 3, 4> A;
+      A << Eigen::Matrix3d::Identity(), v[i];
+      N += weight_[i] * A.transpose() * A;
+      rhs += weight_[i] * A.transpose() * (world_[i] - R * enu_[i]);
+    }
+    N(3, 3) += 1.0 / (latency_sigma_s * latency_sigma_s);
+    const Eigen::Vector4d x = N.ldlt().solve(rhs);
+    t = x.head<3>();
+    latency = x(3);
+    latency_var_s2_ = N.inverse()(3, 3);
   }
-  cg /= sw;
-  cw /= sw;
-  sigma_m_ = std::sqrt(static_cast<double>(enu_.size()) / sw);
-  double s_cos = 0.0;
-  double s_sin = 0.0;
-  for (std::size_t i = 0; i < enu_.size(); ++i) {
-    const Eigen::Vector2d g = (enu_[i] - cg).head<2>();
-    const Eigen::Vector2d w = (world_[i] - cw).head<2>();
-    s_cos += weight_[i] * (g.x() * w.x() + g.y() * w.y());
-    s_sin += weight_[i] * (g.x() * w.y() - g.y() * w.x());
-  }
-  yaw_rad_ = std::atan2(s_sin, s_cos);
+  latency_s_ = latency;
   T_world_enu_ = Eigen::Isometry3d::Identity();
-  T_world_enu_.linear() = Eigen::AngleAxisd(yaw_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T_world_enu_.translation() = cw - T_world_enu_.linear() * cg;
+  T_world_enu_.linear() = R;
+  T_world_enu_.translation() = t;
   has_yaw_ = true;
 }
 

@@ -58,16 +58,30 @@ bool RegistrationDisagreesWithGnss(const Eigen::Vector3d& delta_registration_m,
 // a yaw and a translation. The translation comes from the first healthy fix (antenna lever arm
 // removed through the odometry's antenna position); the yaw from a 2-D least-squares (Umeyama /
 // Kabsch) fit of the GNSS antenna track to the odometry antenna track once it spans
-// `gnss_yaw_baseline_m`, refined until `gnss_yaw_freeze_m` of track.
+// `gnss_yaw_baseline_m`, refined until `gnss_yaw_freeze_m` of track. The fix latency is fitted
+// with the translation (beyond the paper): a receiver stamps a fix when it is computed, a
+// tenth of a second after its epoch (PX4's EKF2_GPS_DELAY default, 110 ms), so on the move the
+// fixes trail the odometry's antenna by its speed times the latency. Fitted as part of the
+// translation, that trail put the moving track's 0.07 m (field, seed 2, latency 0.11 s: the
+// fixes at rest said otherwise) into T_W_G for the whole run. The fixes at rest and those on the
+// move tell the two apart; a track with no speed change cannot, and the latency's prior decides.
+// The limits of the track alignment: the travel before its first yaw and until it freezes, and
+// the prior 1-sigma of the fix latency it estimates with them (0: no latency).
+struct EnuAlignmentLimits {
+  double baseline_m = 5.0;
+  double freeze_m = 40.0;
+  double latency_sigma_s = 0.0;
+};
+
 class EnuAlignment {
  public:
   void Reset();
-  // A healthy fix: antenna in G, and the odometry's antenna position in W at the fix time.
-  void AddPair(const Eigen::Vector3d& p_enu_antenna,
+  // A healthy fix stamped t_s: antenna in G, and the odometry's antenna position in W at t_s.
+  void AddPair(double t_s,
+               const Eigen::Vector3d& p_enu_antenna,
                const Eigen::Vector3d& p_world_antenna,
                double sigma_m,
-               double baseline_m,
-               double freeze_m);
+               const EnuAlignmentLimits& limits);
   bool has_translation() const { return has_translation_; }
   bool has_yaw() const { return has_yaw_; }
   bool frozen() const { return frozen_; }
@@ -75,11 +89,15 @@ class EnuAlignment {
   double track_length_m() const { return track_length_m_; }
   // 1-sigma of the fixes it was solved from (the root of the mean inverse weight).
   double sigma_m() const { return sigma_m_; }
+  // The fix latency estimated with the translation (0 without a latency prior) and its variance.
+  double latency_s() const { return latency_s_; }
+  double latency_var_s2() const { return latency_var_s2_; }
   // ENU -> world; identity rotation and first-fix translation until the yaw is known.
   const Eigen::Isometry3d& T_world_enu() const { return T_world_enu_; }
 
  private:
-  void Solve();
+  void Solve(double latency_sigma_s);
+  std::vector<double> t_s_;
   std::vector<Eigen::Vector3d> enu_;
   std::vector<Eigen::Vector3d> world_;
   std::vector<double> weight_;
@@ -90,6 +108,8 @@ class EnuAlignment {
   double yaw_rad_ = 0.0;
   double track_length_m_ = 0.0;
   double sigma_m_ = 0.0;
+  double latency_s_ = 0.0;
+  double latency_var_s2_ = 0.0;
 };
 
 }  // namespace fusion

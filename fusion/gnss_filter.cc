@@ -71,6 +71,7 @@ void GnssFilter::Initialize(double t_s) {
   alignment_prior_ = AxisVariance(config_.alignment_sigma_m);
   P_.block<3, 3>(kTg, kTg) = alignment_prior_;
   P_(kPsiG, kPsiG) = config_.alignment_sigma_rad * config_.alignment_sigma_rad;
+  x_(kL) = config_.latency_mean_s;
   P_(kL, kL) = config_.latency_sigma_s * config_.latency_sigma_s;
   // psi_c and the levelling start at 0 exactly (W is the gravity-levelled body frame at the
   // start; they grow by the drift), psi_e by the calibration's prior.

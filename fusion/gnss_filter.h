@@ -151,6 +151,7 @@ struct GnssFilterConfig {
   // Fraction of a fix's variance that is the slowly varying bias (the rest is white).
   double bias_fraction = 0.9;
   double latency_sigma_s = 0.1;      // prior 1-sigma of the fix latency
+  double latency_mean_s = 0.0;       // its prior mean (the track alignment's estimate)
   double alignment_sigma_m = 1.0;    // prior 1-sigma of the T_W_G translation correction
   double alignment_sigma_rad = 0.1;  // prior 1-sigma of its yaw correction
   // Prior 1-sigma of the odometry track's rotation D against the body attitude (an extrinsic

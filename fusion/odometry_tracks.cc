@@ -19,8 +19,13 @@ void Odometry::Impl::AddAlignmentPairs(const Eigen::Isometry3d& correction,
     const Eigen::Isometry3d T_wb = correction * trajectory_.At(f.t_s).T_world_body();
     Eigen::Vector3d p_ant = T_wb * extrinsics_.T_body_antenna.translation();
     if (!UsesLidar() && !DeadReckonAntenna(f, T_wb, &p_ant)) continue;
-    alignment_.AddPair(f.p_enu_antenna, p_ant, f.sigma_m, config_.gnss.yaw_baseline_m,
-                       config_.gnss.yaw_freeze_m);
+    EnuAlignmentLimits limits;
+    limits.baseline_m = config_.gnss.yaw_baseline_m;
+    limits.freeze_m = config_.gnss.yaw_freeze_m;
+    // Mode gnss dead-reckons its antenna track with the fixes' own steps, which trail as the
+    // fixes do: no latency to see.
+    limits.latency_sigma_s = UsesLidar() ? config_.gnss.latency_sigma_s : 0.0;
+    alignment_.AddPair(f.t_s, f.p_enu_antenna, p_ant, f.sigma_m, limits);
   }
 }
 
@@ -90,6 +95,12 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   fc.alignment_sigma_m = alignment_.sigma_m();
   fc.alignment_sigma_rad =
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
+  // The latency as the alignment fitted it with T_W_G's translation (fusion/gnss.h), so the
+  // filter starts where the alignment's fixes put both.
+  if (alignment_.latency_var_s2() > 0.0) {
+    fc.latency_mean_s = alignment_.latency_s();
+    fc.latency_sigma_s = std::sqrt(alignment_.latency_var_s2());
+  }
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
   held_confirmed_seen_ = held_dropped_seen_ = 0;

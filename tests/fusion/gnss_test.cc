@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "worlds/rng.h"
 
 namespace fusion {
@@ -77,7 +79,7 @@ TEST(Gnss, AlignmentRecoversYawAndTranslationFromTracks) {
     const Eigen::Vector3d p_w(0.2 * i, 0.5 * std::sin(0.1 * i), 0.0);
     const Eigen::Vector3d p_g =
         T_w_g.inverse() * p_w + Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()) * 0.02;
-    a.AddPair(p_g, p_w, 0.02, 5.0, 1000.0);
+    a.AddPair(0.1 * i, p_g, p_w, 0.02, {5.0, 1000.0, 0.0});
     if (i < 20) {
       EXPECT_FALSE(a.has_yaw()) << i;  // 5 m baseline not reached before i = 25
     }
@@ -85,6 +87,33 @@ TEST(Gnss, AlignmentRecoversYawAndTranslationFromTracks) {
   ASSERT_TRUE(a.has_yaw());
   EXPECT_NEAR(a.yaw_rad(), yaw, 0.01);
   EXPECT_LT((a.T_world_enu().translation() - t).norm(), 0.05);
+}
+
+// Fixes stamped 0.11 s after their epoch (a receiver's output delay, PX4's EKF2_GPS_DELAY
+// default) trail the odometry's antenna on the move: 2 s at rest, then 1 m/s along x. Fitted
+// with the translation, the latency is found and the translation is the one the fixes at rest
+// give; with no latency (the paper's fit), the translation takes the trail, 8 cm along x.
+TEST(Gnss, AlignmentFitsTheFixLatencyApartFromTheTranslation) {
+  const double latency = 0.11;
+  const Eigen::Vector3d t(3.0, -2.0, 0.4);
+  const auto along = [](double time) {
+    return Eigen::Vector3d(std::max(0.0, time - 2.0), 0.0, 0.0);
+  };
+  worlds::Rng rng(5);
+  EnuAlignment fitted, plain;
+  for (int i = 0; i < 120; ++i) {
+    const double time = 0.1 * i;
+    const Eigen::Vector3d noise = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()) * 0.01;
+    const Eigen::Vector3d p_g = along(time - latency) - t + noise;  // T_W_G: a translation t
+    fitted.AddPair(time, p_g, along(time), 0.01, {5.0, 1000.0, 0.1});
+    plain.AddPair(time, p_g, along(time), 0.01, {5.0, 1000.0, 0.0});
+  }
+  ASSERT_TRUE(fitted.has_yaw());
+  EXPECT_NEAR(fitted.latency_s(), latency, 0.01);
+  EXPECT_GT(fitted.latency_var_s2(), 0.0);
+  EXPECT_LT((fitted.T_world_enu().translation() - t).norm(), 0.01);
+  EXPECT_GT((plain.T_world_enu().translation() - t).x(), 0.05);  // the trail, taken for T_W_G
+  EXPECT_DOUBLE_EQ(plain.latency_s(), 0.0);
 }
 
 }  // namespace
