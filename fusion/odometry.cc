@@ -76,6 +76,7 @@ const VoxelMap& Odometry::LocalMap() const { return impl_->map_; }
 const FaultCounters& Odometry::Faults() const { return impl_->faults_; }
 const GnssCounters& Odometry::GnssCounts() const { return impl_->gnss_counts_; }
 const GnssFilter& Odometry::GnssFilterState() const { return impl_->filter_; }
+std::optional<Geodetic> Odometry::GnssOrigin() const { return impl_->gnss_origin_; }
 const Config& Odometry::config() const { return impl_->config_; }
 
 Odometry::Impl::Impl(const Config& config, const Extrinsics& extrinsics)
@@ -217,6 +218,8 @@ void Odometry::Impl::PublishScan(
   registration_ok_ = registered;
   degraded_ = (UsesLidar() && !registered) || rec->faults != 0;
   scan_poses_.push_back({t_end, CorrectedPose(observer_.nav.T_world_body())});
+  rec->T_world_enu = WorldFromEnu();
+  rec->gnss_yaw_known = alignment_.has_yaw();
   if (UsesImu()) RepropagateLive();
   const auto t5 = Clock::now();
   rec->times.map_ms = Ms(t4, t5);

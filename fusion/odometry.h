@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fusion/config.h"
@@ -105,6 +106,11 @@ struct ScanRecord {
   double reg_sigma_min_m = 0.0;
   double reg_sigma_yaw_deg = 0.0;
   bool keyframe_added = false;
+  // The ENU frame in W after the scan (State::T_world_enu), and whether its yaw was known then
+  // (State::gnss_yaw_known): the pose published at this scan is at T_world_enu^-1 T_world_body
+  // in ENU.
+  Eigen::Isometry3d T_world_enu = Eigen::Isometry3d::Identity();
+  bool gnss_yaw_known = false;
   std::uint32_t faults = 0;  // FaultBits
   // Memory after the scan: the local map S (bounded: far voxels are removed) and the keyframe
   // map M (grows with the distance driven; it is the output map).
@@ -220,6 +226,10 @@ class Odometry {
   const GnssCounters& GnssCounts() const;
   // The GNSS filter of gnss_fusion: filter (fusion/gnss_filter.h): state, adaptive factors.
   const GnssFilter& GnssFilterState() const;
+  // The geodetic origin of the GNSS plane frame G (Eq. 3: the first usable fix), once a fix has
+  // set it. With State::T_world_enu it places a pose on the Earth: p_G = T_world_enu^-1 p_W is
+  // GaussKruger(origin) plane coordinates (fusion/gnss.h).
+  std::optional<Geodetic> GnssOrigin() const;
   const Config& config() const;
 
  private:

@@ -64,7 +64,10 @@ GnssFixDecision Odometry::Impl::AddGnss(const GnssFix& f) {
   a.status = f.status;
   a.sigma_m = GnssSigma(config_, f);
   // Eq. (3): the projection's central meridian is the first usable fix's longitude.
-  if (!projection_) projection_.emplace(f.lat_deg, f.lon_deg, f.alt_m);
+  if (!projection_) {
+    projection_.emplace(f.lat_deg, f.lon_deg, f.alt_m);
+    gnss_origin_ = Geodetic{f.lat_deg, f.lon_deg, f.alt_m};
+  }
   a.p_enu_antenna = projection_->Forward(f.lat_deg, f.lon_deg, f.alt_m);
   const GnssReject health = CheckFixAgainstPrediction(a, f.t_s);  // Eqs. (4)-(5)
   if (health != GnssReject::kNone) return RejectFix(health);

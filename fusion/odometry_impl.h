@@ -218,6 +218,7 @@ struct Odometry::Impl {
 
   // GNSS.
   std::optional<GaussKruger> projection_;
+  std::optional<Geodetic> gnss_origin_;  // the projection's origin (Odometry::GnssOrigin)
   EnuAlignment alignment_;
   std::deque<AcceptedFix> fixes_;  // accepted since the previous scan (and the one before)
   Eigen::Vector3d first_fix_world_antenna_ = Eigen::Vector3d::Zero();

@@ -43,6 +43,13 @@ struct GnssFix {
   Eigen::Matrix3d position_cov_enu_m2 = Eigen::Matrix3d::Identity();  // ENU covariance, m^2
 };
 
+// A geodetic position: WGS84 latitude, longitude (degrees) and ellipsoidal height (metres).
+struct Geodetic {
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  double alt_m = 0.0;
+};
+
 // A timestamped rigid pose T_world_body.
 struct StampedPose {
   double t_s = 0.0;

@@ -17,6 +17,7 @@
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "harness/fault_scores.h"
+#include "harness/gnss_frame.h"
 #include "harness/simulation.h"
 #include "metrics/metrics_anchor.h"
 #include "metrics/mode_traits.h"
@@ -112,7 +113,9 @@ void RecordGnssTruth(const sim::GnssTruth& gt, std::vector<Core>* cores, LoopRes
 }
 
 // The estimator's records and estimate once the stream has ended.
-void FinishCore(const reports::Trajectory& truth, Core* c) {
+void FinishCore(const reports::Trajectory& truth,
+                const worlds::GeodeticOrigin& world_origin,
+                Core* c) {
   c->estimator->Flush();
   if (const fusion::Odometry* core = c->estimator->Core()) {
     c->run.records = core->Records();
@@ -127,6 +130,13 @@ void FinishCore(const reports::Trajectory& truth, Core* c) {
       metrics::AnchorToTruth(truth, c->run.estimate_world,
                              metrics::DefaultAnchor(metrics::TraitsOf(c->run.mode).uses_imu));
   c->run.estimate_orchard = ToTrajectory(poses, c->run.T_orchard_world);
+  const fusion::Odometry* core = c->estimator->Core();
+  if (core != nullptr && c->run.core_mode && metrics::TraitsOf(c->run.mode).uses_gnss) {
+    if (const std::optional<fusion::Geodetic> origin = core->GnssOrigin()) {
+      c->run.estimate_gnss_frame =
+          EstimateInGnssFrame(poses, c->run.records, *origin, world_origin);
+    }
+  }
 }
 
 // The feeder of the cores: with injected faults each GLIO core's counters are tallied per
@@ -196,7 +206,7 @@ LoopResult RunLoop(const Scenario& scenario, const LoopOptions& options) {
   result.fault_events = injector.events();
 
   for (Core& c : cores) {
-    FinishCore(result.truth, &c);
+    FinishCore(result.truth, result.world.origin, &c);
     result.modes.push_back(std::move(c.run));
   }
   result.wall_s = glio::SecondsSince(t0);

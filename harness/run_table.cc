@@ -67,6 +67,17 @@ std::string FormatSummaryTable(const reports::RunReport& report) {
       warnings += fmt::format("warning: {}: {}\n", mode, r.alignment.warning);
   }
   out += "(* headline: anchored ATE for modes that use GNSS, aligned for the others)\n";
+  // Where the robot would have said it was on the Earth: the core's own T_W_G, no anchor.
+  std::string gnss_frame;
+  for (const auto& [mode, r] : report.runs) {
+    if (!r.ate_gnss_frame) continue;
+    gnss_frame += fmt::format("{}{} {:.4f} m / {:.3f} deg", gnss_frame.empty() ? "" : ", ", mode,
+                              r.ate_gnss_frame->trans_m.rmse, r.ate_gnss_frame->rot_deg.rmse);
+  }
+  if (!gnss_frame.empty()) {
+    out +=
+        "in the GNSS frame (each core's own T_W_G, no anchor, no alignment): " + gnss_frame + "\n";
+  }
   return out + warnings;
 }
 

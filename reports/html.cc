@@ -87,6 +87,19 @@ std::string RunSummaryTable(const RunReport& r) {
   h += "</table>\n<p class=\"meta\">bold: the headline figure (anchored ATE for modes that "
        "use GNSS, aligned for the others). Anchored: no alignment, the estimate starts on the "
        "truth.</p>\n";
+  // Where the robot would have said it was on the Earth (harness/gnss_frame.h).
+  std::string gnss_frame;
+  for (const auto& [mode, m] : r.runs) {
+    if (!m.ate_gnss_frame) continue;
+    gnss_frame += fmt::format("{}{} {} m / {} deg", gnss_frame.empty() ? "" : ", ",
+                              HtmlEscape(mode), HtmlNumber(m.ate_gnss_frame->trans_m.rmse, 3),
+                              HtmlNumber(m.ate_gnss_frame->rot_deg.rmse, 3));
+  }
+  if (!gnss_frame.empty()) {
+    h += "<p class=\"meta\">ATE in the GNSS frame (each core's own T_W_G at each scan, no "
+         "anchor, no alignment): " +
+         gnss_frame + ".</p>\n";
+  }
   return h + warnings;
 }
 

@@ -61,6 +61,11 @@ class JsonWriteVisitor {
     visit();
     Set(name, Pop());
   }
+  template <class T, class F>
+  void Optional(const char* name, std::optional<T>* field, F&& visit) {
+    if (!*field) return;
+    Section(name, [&] { visit(**field); });
+  }
 
   template <class Elem, class F>
   void List(const char* name, std::vector<Elem>* list, F&& visit) {
@@ -177,6 +182,14 @@ class JsonReadVisitor {
     if (v == nullptr) return;
     frames_.push_back({v, Prefix() + name + "."});
     visit();
+    frames_.pop_back();
+  }
+  template <class T, class F>
+  void Optional(const char* name, std::optional<T>* field, F&& visit) {
+    const Json* v = Find(name, kOmitWhenEmpty);
+    if (v == nullptr) return;
+    frames_.push_back({v, Prefix() + name + "."});
+    visit(field->emplace());
     frames_.pop_back();
   }
 

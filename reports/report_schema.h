@@ -12,6 +12,9 @@
 //   v.Numbers(name, &std::vector<double>)        list of numbers
 //   v.Raw(name, &JsonValue)                      any JSON value, kept as is (faults, expect)
 //   v.Section(name, [&] { ... })                 nested object
+//   v.Optional(name, &std::optional<T>, [&](T& t) { ... })
+//                                                nested object, not written for nullopt; a
+//                                                missing key reads as nullopt
 //   v.List(name, &std::vector<E>, [&](E& e) { ... })             list of objects
 //   v.ByMode(name, &std::vector<std::pair<std::string, E>>, [&](E& e) { ... })
 //                                                object keyed by fusion mode, in mode order
@@ -156,6 +159,7 @@ template <class V>
 void VisitFields(ModeReport& m, V& v) {
   v.Text("headline", &m.headline, Since("ate_anchored"));
   v.Section("ate_anchored", Since("ate_anchored"), [&] { VisitFields(m.ate_anchored, v); });
+  v.Optional("ate_gnss_frame", &m.ate_gnss_frame, [&](AteBlock& b) { VisitFields(b, v); });
   v.Text("align", &m.align, Since("ate_anchored"));
   v.Section("ate", [&] { VisitFields(m.ate, v); });
   v.Section("alignment", Since("ate_anchored"), [&] { VisitFields(m.alignment, v); });

@@ -132,6 +132,8 @@ RunReport FullSample() {
   ModeReport& m = r.runs[1].second;
   m.headline = "anchored";
   m.ate_anchored.rot_deg = Stats{1.5, 1.25, 1.0, 0.5, 0.25, 3.0, 9};
+  m.ate_gnss_frame = AteBlock{};
+  m.ate_gnss_frame->trans_m = Stats{0.07, 0.06, 0.05, 0.02, 0.01, 0.15, 600};
   m.align = "sim3";
   m.alignment = AlignmentBlock{{4.0, 2.0, 0.5}, 0.7, true, "ill conditioned"};
   m.rpe = RpeBlock{Stats{0.2, 0.1, 0.1, 0.05, 0.0, 0.4, 50}, Stats{}, 10.0, "f"};
@@ -169,6 +171,8 @@ TEST(ReportJson, WrittenThenReadBackGivesTheSameStructure) {
   const ModeReport& m = *back.Find("glio");
   EXPECT_EQ(m.headline, "anchored");
   EXPECT_EQ(m.ate_anchored.rot_deg.n, 9);
+  ASSERT_TRUE(m.ate_gnss_frame.has_value());
+  EXPECT_EQ(m.ate_gnss_frame->trans_m.max, 0.15);
   EXPECT_EQ(m.alignment.singular_values, (std::vector<double>{4.0, 2.0, 0.5}));
   EXPECT_TRUE(m.alignment.ill_conditioned);
   EXPECT_EQ(m.rpe.unit, "f");
@@ -184,6 +188,9 @@ TEST(ReportJson, WrittenThenReadBackGivesTheSameStructure) {
   EXPECT_EQ(m.matched_poses, 600);
   EXPECT_EQ(m.failure, "diverged");
   EXPECT_EQ(back.Find("lo")->failure, "");  // an empty failure is not written
+  // The GNSS-frame ATE only where a core had one: absent, not written, read back absent.
+  EXPECT_FALSE(back.Find("lo")->ate_gnss_frame.has_value());
+  EXPECT_FALSE(ToJson(r)["runs"]["lo"].contains("ate_gnss_frame"));
   EXPECT_EQ(back.expect.json(), r.expect.json());
 }
 
