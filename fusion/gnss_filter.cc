@@ -110,12 +110,17 @@ void GnssFilter::AddDrift(const Eigen::Matrix<double, 6, 6>& cov_local,
       tilt_root.asDiagonal() * cov_local * tilt_root.asDiagonal();
   // The adaptive scales of AdaptDrift: the horizontal one on t_c's x and y, the vertical one on
   // its height only; the levelling and the yaw keep the registration's own (gnss_filter.h: a
-  // receiver's persistent vertical error must not tilt the published attitude).
-  Eigen::Matrix<double, 6, 1> root = Eigen::Matrix<double, 6, 1>::Ones();
-  root.head<3>() << std::sqrt(drift_scale_.x()), std::sqrt(drift_scale_.x()),
-      std::sqrt(drift_scale_.y());
-  const Eigen::Matrix<double, 6, 6> Q =
-      root.asDiagonal() * (G * cov_tilt * G.transpose()) * root.asDiagonal();
+  // receiver's persistent vertical error must not tilt the published attitude). The scaled part
+  // beyond the registration's is a drift of t_c alone, independent of the rotations: t_c's
+  // variance is scale times its own, its covariance with psi_c and the levelling the lever's
+  // (G's), so a later heading correction still turns the track about the sensor where the drift
+  // happened. (Scaled with the rotations' coupling, as the rows of G cov G^T were, the coupling
+  // grew by sqrt(scale), and a heading correction moved t_c by sqrt(scale) times the turn's
+  // lever: vineyard, seeds 1, 7, 8 and 10 reach scales of 11-41.)
+  Eigen::Matrix<double, 6, 6> Q = G * cov_tilt * G.transpose();
+  const Eigen::Matrix2d horizontal = Q.topLeftCorner<2, 2>();
+  Q.topLeftCorner<2, 2>() += (drift_scale_.x() - 1.0) * horizontal;
+  Q(2, 2) *= drift_scale_.y();
   // The states of (t, roll, pitch, yaw): t_c, the levelling, psi_c.
   constexpr std::array<int, 6> idx{kTc, kTc + 1, kTc + 2, kLevel, kLevel + 1, kPsiC};
   P_(idx, idx) += Q;

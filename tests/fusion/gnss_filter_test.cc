@@ -343,6 +343,34 @@ TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
   EXPECT_LT(error[1], 0.5 * error[0]);
 }
 
+// The scaled drift is t_c's alone: a yaw drift about the sensor at q, 90 m out, adds to t_c
+// the lever's covariance with psi_c, as at scale 1, and scale times the lever's variance, so
+// a heading correction later turns the track about the sensor. (Scaled with the coupling, the
+// covariance with psi_c grew by sqrt(scale) and a correction moved t_c by that much more than the
+// turn about the sensor.)
+TEST(GnssFilter, AScaledDriftKeepsTheTurnAboutTheSensor) {
+  GnssFilterConfig c;
+  c.drift_scale_max = 1e3;
+  Drive d(c);
+  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  const auto slipping = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p + Eigen::Vector3d(0.01 * std::max(0.0, p.x() - 30.0), 0.0, 0.0);
+  };
+  d.Run(60.0, slipping, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  const double scale = d.filter.drift_scales().x();
+  ASSERT_GT(scale, 10.0);
+  const Eigen::Vector3d at = slipping(Eigen::Vector3d(d.t, 0.0, 0.0));
+  // The sensor's position turned by the correction, about W's origin (R_c p).
+  const double q = (d.filter.Correction() * at - d.filter.x().segment<3>(4)).x();
+  const double sigma = 0.1 * kDegToRad;
+  const Eigen::MatrixXd before = d.filter.P();
+  d.filter.AddDrift(Drift(0.0, sigma), at);
+  const Eigen::MatrixXd added = d.filter.P() - before;
+  // -dpsi z x q: t_c's y moves by -q dpsi.
+  EXPECT_NEAR(added(5, 7), -q * sigma * sigma, 0.01 * q * sigma * sigma);
+  EXPECT_NEAR(added(5, 5), scale * q * q * sigma * sigma, 0.01 * scale * q * q * sigma * sigma);
+}
+
 // The first fix after a gap carries a large weight in the drift scales' running mean, and the
 // gap's drift in its innovation covariance: the odometry steps 4 cm sideways during a 10 s gap
 // in which its covariance grows by 3.2 cm (1-sigma), and the fixes return, exact. That is a
