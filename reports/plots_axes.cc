@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "reports/plots.h"
+
 namespace reports {
 
 TextStyle PlotTitleStyle() {
@@ -187,6 +189,19 @@ std::vector<bool> FarOffTheOthers(const std::vector<double>& peaks) {
     far[k] = std::isfinite(smallest) && peaks[k] > kOffScaleRatio * smallest;
   }
   return far;
+}
+
+SharedScale SharedScaleOf(const std::vector<double>& peaks, const std::vector<std::string>& modes) {
+  SharedScale s;
+  s.far = FarOffTheOthers(peaks);
+  for (std::size_t k = 0; k < peaks.size(); ++k) {
+    if (s.far[k]) {
+      s.off_scale.push_back({modes[k], ModeColor(modes[k], static_cast<int>(k)), peaks[k]});
+    } else {
+      s.max = std::max(s.max, peaks[k]);
+    }
+  }
+  return s;
 }
 
 void DrawOffScaleNotes(Canvas& canvas,

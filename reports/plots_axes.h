@@ -75,6 +75,15 @@ struct OffScaleNote {
   Color color;
   double peak = 0.0;  // its largest value, in the unit of the note
 };
+// A scale shared by modes: the largest peak of those not far off the others (FarOffTheOthers),
+// and a note (ModeColor of the mode and its index) for each that is.
+struct SharedScale {
+  double max = 0.0;
+  std::vector<bool> far;
+  std::vector<OffScaleNote> off_scale;
+};
+SharedScale SharedScaleOf(const std::vector<double>& peaks, const std::vector<std::string>& modes);
+
 // One line per mode from (x_px, top_px), aligned there (right: its top-right corner):
 // "<mode> <what>: max <peak> <unit>", on a light box over the lines it covers.
 void DrawOffScaleNotes(Canvas& canvas,

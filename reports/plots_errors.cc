@@ -19,16 +19,15 @@ namespace {
 // errors.png: two panels (translation, rotation) and a GNSS-state strip under them.
 struct ErrorsLayout {
   Axes panels[2];
-  // Per panel, the modes drawn off scale (clamped at the top): index in the modes, largest error.
-  std::vector<std::pair<std::size_t, double>> off_scale[2];
-  Axes strip;  // the x axis of the strip; top_px/bottom_px: its band
+  std::vector<OffScaleNote> off_scale[2];  // per panel, the modes drawn clamped at its top
+  Axes strip;                              // the x axis of the strip; top_px/bottom_px: its band
 };
 
 // The y range of one panel and the modes off its scale, from each mode's largest error.
 double PanelMax(const ErrorsPlot& plot,
                 const std::vector<std::string>& modes,
                 bool rot,
-                std::vector<std::pair<std::size_t, double>>* off_scale) {
+                std::vector<OffScaleNote>* off_scale) {
   std::vector<double> peak(modes.size(), 0.0);
   for (const ErrorRow& r : plot.rows) {
     const auto it = std::find(modes.begin(), modes.end(), r.mode);
@@ -36,16 +35,9 @@ double PanelMax(const ErrorsPlot& plot,
     if (it != modes.end() && std::isfinite(v))
       peak[it - modes.begin()] = std::max(peak[it - modes.begin()], v);
   }
-  const std::vector<bool> far = FarOffTheOthers(peak);
-  double m = 0.0;
-  for (std::size_t k = 0; k < modes.size(); ++k) {
-    if (far[k]) {
-      off_scale->emplace_back(k, peak[k]);
-    } else {
-      m = std::max(m, peak[k]);
-    }
-  }
-  return m > 0.0 ? 1.1 * m : 1.0;
+  SharedScale scale = SharedScaleOf(peak, modes);
+  *off_scale = std::move(scale.off_scale);
+  return scale.max > 0.0 ? 1.1 * scale.max : 1.0;
 }
 
 ErrorsLayout LayOutErrors(const ErrorsPlot& plot, const std::vector<std::string>& modes) {
@@ -95,7 +87,7 @@ void DrawErrorPanel(Canvas& canvas,
                     const Axes& ax,
                     const ErrorsPlot& plot,
                     const std::vector<std::string>& modes,
-                    const std::vector<std::pair<std::size_t, double>>& off_scale,
+                    const std::vector<OffScaleNote>& off_scale,
                     bool rot) {
   for (const TimeInterval& iv : plot.outages) {
     canvas.FillRect(ax.X(std::max(iv.start_s, ax.x_min)), ax.top_px,
@@ -111,11 +103,7 @@ void DrawErrorPanel(Canvas& canvas,
     }
     canvas.DrawPolyline(line, ModeColor(modes[k], static_cast<int>(k)), 2.0);
   }
-  std::vector<OffScaleNote> notes;
-  for (const auto& [k, peak] : off_scale) {
-    notes.push_back({modes[k], ModeColor(modes[k], static_cast<int>(k)), peak});
-  }
-  DrawOffScaleNotes(canvas, ax.right_px - 10.0, ax.top_px + 8.0, notes, "off scale",
+  DrawOffScaleNotes(canvas, ax.right_px - 10.0, ax.top_px + 8.0, off_scale, "off scale",
                     rot ? "deg" : "m");
 }
 

@@ -188,17 +188,10 @@ Canvas RenderErrorMap(const RunFigures& f) {
   const Eigen::AlignedBox2d& box = extent.bounds_m;
   std::vector<TrackError> errors;
   for (const auto& [mode, est] : f.estimates) errors.push_back(ComputeTrackError(f.truth, est));
-  const std::vector<bool> far = FarOffTheOthers(extent.peak_m);
-  double max_err = 0.0;
-  std::vector<OffScaleNote> off_scale;
-  for (std::size_t k = 0; k < errors.size(); ++k) {
-    if (far[k]) {
-      off_scale.push_back({f.estimates[k].first,
-                           ModeColor(f.estimates[k].first, static_cast<int>(k)), extent.peak_m[k]});
-    } else {
-      max_err = std::max(max_err, extent.peak_m[k]);
-    }
-  }
+  std::vector<std::string> modes;
+  for (const auto& [mode, est] : f.estimates) modes.push_back(mode);
+  const SharedScale scale = SharedScaleOf(extent.peak_m, modes);
+  const double max_err = scale.max;
   MapMargins m;
   m.left_px = 30;
   m.top_px = 50;
@@ -257,7 +250,7 @@ Canvas RenderErrorMap(const RunFigures& f) {
       470, bar_y, fmt::format("{:.3f} m translation error (unaligned)", max_err), PlotSmallStyle());
   // The modes beyond the scale, after its label: their errors above it are drawn red.
   std::string beyond;
-  for (const OffScaleNote& note : off_scale) {
+  for (const OffScaleNote& note : scale.off_scale) {
     beyond += fmt::format("{}{} off scale: max {:.3g} m", beyond.empty() ? "" : "; ", note.mode,
                           note.peak);
   }
@@ -332,15 +325,12 @@ Canvas RenderTrack(const RunFigures& f) {
     }
     peaks.push_back(peak);
   }
-  const std::vector<bool> far = FarOffTheOthers(peaks);
+  std::vector<std::string> modes;
+  for (const auto& [mode, est] : f.estimates) modes.push_back(mode);
+  const SharedScale scale = SharedScaleOf(peaks, modes);
   std::vector<double> all;
-  std::vector<OffScaleNote> notes;
   for (std::size_t k = 0; k < errors.size(); ++k) {
-    if (far[k]) {
-      notes.push_back(
-          {f.estimates[k].first, ModeColor(f.estimates[k].first, static_cast<int>(k)), peaks[k]});
-      continue;
-    }
+    if (scale.far[k]) continue;
     all.insert(all.end(), errors[k].along_m.begin(), errors[k].along_m.end());
     all.insert(all.end(), errors[k].lateral_m.begin(), errors[k].lateral_m.end());
   }
@@ -376,8 +366,8 @@ Canvas RenderTrack(const RunFigures& f) {
       DrawSeries(canvas, ax, e.t_s, panel == 0 ? e.along_m : e.lateral_m,
                  ModeColor(f.estimates[k].first, order++), 1.8);
     }
-    DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 20.0, notes, "off scale", "m",
-                      TextAlign::kLeft);
+    DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 20.0, scale.off_scale, "off scale",
+                      "m", TextAlign::kLeft);
   }
   std::vector<LegendEntry> legend = ModeLegend(f, false);
   legend.push_back({"headland", kHeadlandColor, LegendEntry::Kind::kBox});
@@ -402,17 +392,10 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
       if (std::isfinite(s.max)) peaks.back() = std::max(peaks.back(), s.max);
     }
   }
-  const std::vector<bool> far = FarOffTheOthers(peaks);
-  double top = 0.0;
-  std::vector<OffScaleNote> notes;
-  for (std::size_t k = 0; k < peaks.size(); ++k) {
-    const std::string& mode = f.report->runs[k].first;
-    if (far[k]) {
-      notes.push_back({mode, ModeColor(mode, static_cast<int>(k)), peaks[k]});
-    } else {
-      top = std::max(top, peaks[k]);
-    }
-  }
+  std::vector<std::string> names;
+  for (const auto& [mode, r] : f.report->runs) names.push_back(mode);
+  const SharedScale scale = SharedScaleOf(peaks, names);
+  const double top = scale.max;
   std::sort(lengths.begin(), lengths.end());
   Axes ax = Panel(f.width_px, 110.0, 620.0, 0, 1, 0.0);
   ax.x_min = 0.0;
@@ -448,7 +431,7 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
       }
     }
   }
-  DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 8.0, notes, "off scale", "m",
+  DrawOffScaleNotes(canvas, ax.left_px + 10.0, ax.top_px + 8.0, scale.off_scale, "off scale", "m",
                     TextAlign::kLeft);
   std::vector<LegendEntry> legend;
   int k = 0;

@@ -43,14 +43,9 @@ SweepGroups GroupSweep(const SweepPlot& plot) {
         std::find(g.modes.begin(), g.modes.end(), p.mode) - g.modes.begin());
     if (std::isfinite(p.max_error_m)) peaks[k] = std::max(peaks[k], p.max_error_m);
   }
-  const std::vector<bool> far = FarOffTheOthers(peaks);
-  for (std::size_t k = 0; k < g.modes.size(); ++k) {
-    if (far[k]) {
-      g.off_scale.push_back({g.modes[k], ModeColor(g.modes[k], static_cast<int>(k)), peaks[k]});
-    } else {
-      g.max_err = std::max(g.max_err, peaks[k]);
-    }
-  }
+  SharedScale scale = SharedScaleOf(peaks, g.modes);
+  g.max_err = scale.max;
+  g.off_scale = std::move(scale.off_scale);
   if (!(g.x1 > g.x0)) {
     g.x0 -= 1.0;
     g.x1 += 1.0;
