@@ -102,7 +102,7 @@ struct GnssConfig {
   // (quick, seed 1: 0.030 -> 0.054 m with 1 deg, from one window's 0.19 deg climb). For a
   // targetless LiDAR-IMU calibration, whose residuals are below 0.04 rad (2.3 deg, Jiao et al.
   // 2019), 1 deg (about 2 sigma): field, whose 0.5 deg mount yaw turns the track by 0.48 deg,
-  // 0.633 -> 0.067 m at seed 1. (The key keeps its name: the yaw was its first axis.)
+  // 0.631 -> 0.062 m at seed 1. (The key keeps its name: the yaw was its first axis.)
   double odometry_yaw_sigma_deg = 0.0;
   // Floor of the registration covariance (1-sigma per axis, metres) added at each keyframe as
   // the odometry's drift. The J^T J estimate of a well-constrained 128-beam orchard scan is
