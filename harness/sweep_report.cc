@@ -89,6 +89,7 @@ SweepSummary WriteSweepReport(const SweepPlan& plan,
         row.recovery_scored = r.gnss_outages.front().recovery_scored;
       }
       row.passed = r.passed;  // the mode's own verdict, not the run's
+      if (r.ate_gnss_frame) row.ate_gnss_frame_trans_rmse_m = r.ate_gnss_frame->trans_m.rmse;
       if (!r.passed) summary.failed_modes.push_back(row.run_dir + " " + mode);
       rows.push_back(row);
       // The plot's x: the first axis' value when it is a number.

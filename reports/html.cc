@@ -255,21 +255,23 @@ std::string FormatSweepCsv(const std::vector<SweepRow>& rows) {
   out +=
       ",seed,mode,headline,ate_anchored_trans_rmse_m,ate_anchored_rot_rmse_deg,align,"
       "ate_trans_rmse_m,ate_rot_rmse_deg,alignment_ill_conditioned,row_switches,"
-      "max_outage_error_m,recovery_s,passed\n";
+      "max_outage_error_m,recovery_s,passed,ate_gnss_frame_trans_rmse_m\n";
   for (const SweepRow& r : rows) {
     out += r.run_dir;
     for (const auto& [key, value] : r.values) out += "," + value;
     // recovery_s: empty when never recovered, "n/a" when not scored; the aligned rotation of
     // an ill-conditioned alignment is left empty.
     out += fmt::format(
-        ",{},{},{},{:.6f},{:.6f},{},{:.6f},{},{},{},{:.6f},{},{}\n", r.seed, r.mode, r.headline,
+        ",{},{},{},{:.6f},{:.6f},{},{:.6f},{},{},{},{:.6f},{},{},{}\n", r.seed, r.mode, r.headline,
         r.ate_anchored_trans_rmse_m, r.ate_anchored_rot_rmse_deg, r.align, r.ate_trans_rmse_m,
         r.alignment_ill_conditioned ? std::string() : fmt::format("{:.6f}", r.ate_rot_rmse_deg),
         r.alignment_ill_conditioned ? 1 : 0, r.row_switches, r.max_outage_error_m,
         !r.recovery_scored ? std::string("n/a")
         : r.recovery_s     ? fmt::format("{:.3f}", *r.recovery_s)
                            : std::string(),
-        r.passed ? 1 : 0);
+        r.passed ? 1 : 0,
+        r.ate_gnss_frame_trans_rmse_m ? fmt::format("{:.6f}", *r.ate_gnss_frame_trans_rmse_m)
+                                      : std::string());
   }
   return out;
 }

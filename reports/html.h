@@ -39,6 +39,8 @@ struct SweepRow {
   std::optional<double> recovery_s;  // of the first outage
   bool recovery_scored = true;       // false: the mode uses no GNSS (or no outage): "n/a"
   bool passed = true;                // this mode's checks
+  // report.json's ate_gnss_frame (a GLIO core that uses GNSS); empty for the others.
+  std::optional<double> ate_gnss_frame_trans_rmse_m;
 };
 
 // One grid point and mode over its seeds: median and 10-90 % of the headline ATE and of the

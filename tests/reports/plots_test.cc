@@ -263,7 +263,8 @@ TEST(Html, EscapesAndSweepCsv) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "run_dir,gnss.outages.0.duration_s,seed,mode,headline,ate_anchored_trans_rmse_m,"
             "ate_anchored_rot_rmse_deg,align,ate_trans_rmse_m,ate_rot_rmse_deg,"
-            "alignment_ill_conditioned,row_switches,max_outage_error_m,recovery_s,passed");
+            "alignment_ill_conditioned,row_switches,max_outage_error_m,recovery_s,passed,"
+            "ate_gnss_frame_trans_rmse_m");
   EXPECT_NE(csv.find("d0,60,0,glio,"), std::string::npos);
   // Recovery not scored (a mode without GNSS) is n/a, never "never" (an empty cell); the
   // rotation of an ill-conditioned alignment is left empty; the verdict is the mode's.
@@ -271,7 +272,10 @@ TEST(Html, EscapesAndSweepCsv) {
   r.alignment_ill_conditioned = true;
   r.passed = false;
   const std::string lio = FormatSweepCsv({r});
-  EXPECT_NE(lio.find(",0.000000,,1,0,0.000000,n/a,0\n"), std::string::npos) << lio;
+  EXPECT_NE(lio.find(",0.000000,,1,0,0.000000,n/a,0,\n"), std::string::npos) << lio;
+  // The GNSS-frame ATE where the mode has one.
+  r.ate_gnss_frame_trans_rmse_m = 0.0625;
+  EXPECT_NE(FormatSweepCsv({r}).find(",n/a,0,0.062500\n"), std::string::npos);
 }
 
 }  // namespace
