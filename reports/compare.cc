@@ -38,15 +38,16 @@ std::string FormatCompareCsv(const std::vector<ComparedRun>& runs) {
   std::string out =
       "run,scenario,seed,mode,headline,headline_ate_trans_rmse_m,ate_anchored_trans_rmse_m,"
       "align,ate_trans_rmse_m,rpe_trans_rmse_m,drift_pct_per_100m,row_switches,"
-      "max_outage_error_m,passed,failure\n";
+      "max_outage_error_m,passed,failure,ate_gnss_frame_trans_rmse_m\n";
   for (const ComparedRun& r : runs) {
     for (const auto& [mode, m] : r.report.runs) {
-      out += fmt::format("{},{},{},{},{},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{}\n",
-                         r.label, r.report.scenario, r.report.seed, mode, m.headline,
-                         m.Headline().trans_m.rmse, m.ate_anchored.trans_m.rmse, m.align,
-                         m.ate.trans_m.rmse, m.rpe.trans_m.rmse, m.drift_pct_per_100m,
-                         m.row_switches.count, WorstOutageError(m), m.passed ? 1 : 0,
-                         m.failure.empty() ? "" : "failed");
+      out += fmt::format(
+          "{},{},{},{},{},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{},{}\n", r.label,
+          r.report.scenario, r.report.seed, mode, m.headline, m.Headline().trans_m.rmse,
+          m.ate_anchored.trans_m.rmse, m.align, m.ate.trans_m.rmse, m.rpe.trans_m.rmse,
+          m.drift_pct_per_100m, m.row_switches.count, WorstOutageError(m), m.passed ? 1 : 0,
+          m.failure.empty() ? "" : "failed",
+          m.ate_gnss_frame ? fmt::format("{:.6f}", m.ate_gnss_frame->trans_m.rmse) : std::string());
     }
   }
   return out;

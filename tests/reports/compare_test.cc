@@ -39,7 +39,12 @@ TEST(Compare, CsvRowsCarryTheHeadlineAndFailures) {
       << csv;
   EXPECT_NE(csv.find("run1,quick,0,glio,anchored,0.200000,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("run1,quick,0,mine,aligned,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",0,failed\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0,failed,\n"), std::string::npos) << csv;
+  // The GNSS-frame ATE where the mode has one, last.
+  std::vector<ComparedRun> runs = TwoRuns();
+  runs[0].report.runs[0].second.ate_gnss_frame = AteBlock{};
+  runs[0].report.runs[0].second.ate_gnss_frame->trans_m.rmse = 0.0625;
+  EXPECT_NE(FormatCompareCsv(runs).find(",1,,0.062500\n"), std::string::npos);
 }
 
 TEST(Compare, FigureAndPage) {
