@@ -117,7 +117,8 @@ void FinishCore(const reports::Trajectory& truth,
                 const worlds::GeodeticOrigin& world_origin,
                 Core* c) {
   c->estimator->Flush();
-  if (const fusion::Odometry* core = c->estimator->Core()) {
+  const fusion::Odometry* core = c->estimator->Core();
+  if (core != nullptr) {
     c->run.records = core->Records();
     c->run.scan_ms = feed::ScanTimesMs(c->run.records);
     c->run.faults = core->Faults();
@@ -130,7 +131,6 @@ void FinishCore(const reports::Trajectory& truth,
       metrics::AnchorToTruth(truth, c->run.estimate_world,
                              metrics::DefaultAnchor(metrics::TraitsOf(c->run.mode).uses_imu));
   c->run.estimate_orchard = ToTrajectory(poses, c->run.T_orchard_world);
-  const fusion::Odometry* core = c->estimator->Core();
   if (core != nullptr && c->run.core_mode && metrics::TraitsOf(c->run.mode).uses_gnss) {
     if (const std::optional<fusion::Geodetic> origin = core->GnssOrigin()) {
       c->run.estimate_gnss_frame =

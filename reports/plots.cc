@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "reports/plots_axes.h"
+#include "reports/plots_run.h"
 #include "reports/world_map.h"
 
 namespace reports {
@@ -30,25 +31,21 @@ std::vector<Eigen::Vector2d> ToPixels(const MapView& view, const Trajectory& t) 
   return px;
 }
 
-// The map's area in pixels: the bounds the view fits.
-Eigen::AlignedBox2d MapArea(const MapView& view) {
-  Eigen::AlignedBox2d area;
-  area.extend(view.ToPixel(view.bounds_m().min()));
-  area.extend(view.ToPixel(view.bounds_m().max()));
-  return area;
-}
-
 // A polyline clipped to the map's area (an estimate far off the map is drawn up to its edge).
 void DrawOnMap(Canvas& canvas,
                const MapView& view,
                const std::vector<Eigen::Vector2d>& px,
                Color color,
                double width_px) {
-  for (const auto& run : ClipPolyline(px, MapArea(view))) canvas.DrawPolyline(run, color, width_px);
+  for (const auto& run : ClipPolyline(px, view.PixelBounds())) {
+    canvas.DrawPolyline(run, color, width_px);
+  }
 }
 
 // The trajectory legend: truth, estimates, GNSS states, outages, row-switch events.
-std::vector<LegendEntry> TrajectoryLegend(const TrajectoryPlot& plot, const MapExtent& extent) {
+std::vector<LegendEntry> TrajectoryLegend(const TrajectoryPlot& plot,
+                                          const MapExtent& extent,
+                                          const std::vector<double>& peak_m) {
   int events = 0;
   for (const auto& [mode, list] : plot.row_switches) events += static_cast<int>(list.size());
   std::vector<LegendEntry> legend = {{"ground truth", kTruthColor, LegendEntry::Kind::kLine}};
@@ -56,9 +53,8 @@ std::vector<LegendEntry> TrajectoryLegend(const TrajectoryPlot& plot, const MapE
   for (const auto& [mode, est] : plot.estimates) {
     const std::size_t k = static_cast<std::size_t>(order);
     const std::string label =
-        extent.off_map[k]
-            ? fmt::format("{} estimate (off the map: max {:.3g} m)", mode, extent.peak_m[k])
-            : mode + " estimate";
+        extent.off_map[k] ? fmt::format("{} estimate (off the map: max {:.3g} m)", mode, peak_m[k])
+                          : mode + " estimate";
     legend.push_back({label, ModeColor(mode, order++), LegendEntry::Kind::kLine});
   }
   if (!plot.gnss.empty()) {
@@ -96,6 +92,7 @@ void DrawOutageBand(Canvas& canvas, const MapView& view, const TrajectoryPlot& p
 
 // Row-switch events: a ring with a cross at the estimate's position at the event start.
 void DrawRowSwitches(Canvas& canvas, const MapView& view, const TrajectoryPlot& plot) {
+  const Eigen::AlignedBox2d area = view.PixelBounds();
   for (const auto& [mode, list] : plot.row_switches) {
     const Trajectory* est = nullptr;
     for (const auto& [m, t] : plot.estimates) {
@@ -105,7 +102,7 @@ void DrawRowSwitches(Canvas& canvas, const MapView& view, const TrajectoryPlot& 
     for (const RowSwitchEvent& e : list) {
       const Eigen::Vector2d p =
           view.ToPixel(est->position_m[NearestIndex(*est, e.t_start_s)].head<2>());
-      if (!MapArea(view).contains(p)) continue;
+      if (!area.contains(p)) continue;
       canvas.StrokeCircle(p, 9.0, kSwitchColor, 3.0);
       canvas.DrawLine(p + Eigen::Vector2d(-5, -5), p + Eigen::Vector2d(5, 5), kSwitchColor, 2.5);
       canvas.DrawLine(p + Eigen::Vector2d(-5, 5), p + Eigen::Vector2d(5, -5), kSwitchColor, 2.5);
@@ -132,7 +129,7 @@ void DrawTrajectoryBody(Canvas& canvas,
   for (const auto& [mode, est] : plot.estimates) {
     DrawOnMap(canvas, view, ToPixels(view, est), ModeColor(mode, order++), 2.0);
   }
-  const Eigen::AlignedBox2d area = MapArea(view);
+  const Eigen::AlignedBox2d area = view.PixelBounds();
   for (const GnssPoint& g : plot.gnss) {
     const Eigen::Vector2d p = view.ToPixel(g.position_m.head<2>());
     if (area.contains(p)) canvas.FillCircle(p, 2.0, GnssStateColor(g.state).WithAlpha(0.85));
@@ -172,6 +169,7 @@ std::vector<TimeInterval> OutageIntervals(const RunReport& report) {
 MapExtent MapExtentOf(const worlds::World* world,
                       const Trajectory& truth,
                       const std::vector<std::pair<std::string, Trajectory>>& estimates,
+                      const std::vector<double>& peak_m,
                       double pad_m) {
   const auto extend = [](Eigen::AlignedBox2d* box, const Trajectory& t) {
     for (const Eigen::Vector3d& p : t.position_m) {
@@ -191,16 +189,7 @@ MapExtent MapExtentOf(const worlds::World* world,
     }
   }
   MapExtent out;
-  for (const auto& [mode, est] : estimates) {
-    double peak = 0.0;
-    for (std::size_t i = 0; i < est.size() && !truth.empty(); ++i) {
-      const double e =
-          (est.position_m[i] - truth.position_m[NearestIndex(truth, est.t_s[i])]).norm();
-      if (std::isfinite(e)) peak = std::max(peak, e);
-    }
-    out.peak_m.push_back(peak);
-  }
-  const std::vector<bool> far = FarOffTheOthers(out.peak_m);
+  const std::vector<bool> far = FarOffTheOthers(peak_m);
   Eigen::AlignedBox2d box = base;
   for (std::size_t k = 0; k < estimates.size(); ++k) {
     Eigen::AlignedBox2d with = base;
@@ -219,8 +208,12 @@ MapExtent MapExtentOf(const worlds::World* world,
 Canvas RenderTrajectory(const TrajectoryPlot& plot) {
   // Legend first: it gets its own column right of the map, so it never hides a trajectory.
   FigureFrame frame;
-  const MapExtent extent = MapExtentOf(plot.world, plot.truth, plot.estimates, 3.0);
-  frame.legend = TrajectoryLegend(plot, extent);
+  std::vector<double> peak_m;
+  for (const auto& [mode, est] : plot.estimates) {
+    peak_m.push_back(LargestError(ComputeTrackError(plot.truth, est)));
+  }
+  const MapExtent extent = MapExtentOf(plot.world, plot.truth, plot.estimates, peak_m, 3.0);
+  frame.legend = TrajectoryLegend(plot, extent, peak_m);
   frame.legend_layout = FigureFrame::LegendLayout::kColumn;
   double legend_w = 0.0;
   for (const LegendEntry& e : frame.legend) {

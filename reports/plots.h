@@ -35,18 +35,18 @@ std::vector<TimeInterval> OutageIntervals(const RunReport& report);
 
 // The ground area a map figure shows (trajectory.png, error_map.png): the orchard's trees and the
 // truth, and every estimate that is not far off the map. An estimate is far off the map when its
-// largest error (against the truth at the same time) is far off the other estimates' (see
-// kOffScaleRatio) and holding it would more than double the map's area: mode gnss dead-reckoning
-// a 60 s outage left the orchard as a strip across a 120 m square. Those are clipped to the map
-// and named with their largest error.
+// largest error `peak_m` (LargestError of its ComputeTrackError, plots_run.h) is far off the
+// other estimates' (see kOffScaleRatio) and holding it would more than double the map's area:
+// mode gnss dead-reckoning a 60 s outage left the orchard as a strip across a 120 m square. Those
+// are clipped to the map and named with their largest error.
 struct MapExtent {
   Eigen::AlignedBox2d bounds_m;  // padded by pad_m
-  std::vector<double> peak_m;    // per estimate: its largest translation error (0 without truth)
   std::vector<bool> off_map;     // per estimate: left out of bounds_m
 };
 MapExtent MapExtentOf(const worlds::World* world,
                       const Trajectory& truth,
                       const std::vector<std::pair<std::string, Trajectory>>& estimates,
+                      const std::vector<double>& peak_m,
                       double pad_m);
 
 struct TrajectoryPlot {

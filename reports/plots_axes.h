@@ -133,4 +133,13 @@ std::vector<std::string> ModesInOrder(const std::vector<T>& items) {
   return modes;
 }
 
+// The modes of a by-mode list (estimates, a report's runs), in its order.
+template <class T>
+std::vector<std::string> ModeNames(const std::vector<std::pair<std::string, T>>& by_mode) {
+  std::vector<std::string> names;
+  names.reserve(by_mode.size());
+  for (const auto& [mode, value] : by_mode) names.push_back(mode);
+  return names;
+}
+
 }  // namespace reports

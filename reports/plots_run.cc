@@ -133,9 +133,7 @@ void DrawErrorPath(Canvas& canvas,
     style.labels = false;
     DrawOrchard(canvas, view, *f.world, style);
   }
-  Eigen::AlignedBox2d area;
-  area.extend(view.ToPixel(view.bounds_m().min()));
-  area.extend(view.ToPixel(view.bounds_m().max()));
+  const Eigen::AlignedBox2d area = view.PixelBounds();
   std::vector<Eigen::Vector2d> truth;
   for (const Eigen::Vector3d& p : f.truth.position_m) truth.push_back(view.ToPixel(p.head<2>()));
   for (const auto& run : ClipPolyline(truth, area)) {
@@ -168,6 +166,14 @@ TrackError ComputeTrackError(const Trajectory& truth, const Trajectory& estimate
   return out;
 }
 
+double LargestError(const TrackError& e) {
+  double peak = 0.0;
+  for (const double v : e.norm_m) {
+    if (std::isfinite(v)) peak = std::max(peak, v);
+  }
+  return peak;
+}
+
 Color ErrorColor(double value, double max) {
   const Color stops[] = {{49, 54, 149, 255},
                          {69, 160, 190, 255},
@@ -184,13 +190,15 @@ Canvas RenderErrorMap(const RunFigures& f) {
   // whole orchard); the colour scale shared by all panels,
   // up to the largest error of the modes not far off the others (kOffScaleRatio), whose paths
   // show their errors in full red.
-  const MapExtent extent = MapExtentOf(nullptr, f.truth, f.estimates, 2.0);
-  const Eigen::AlignedBox2d& box = extent.bounds_m;
   std::vector<TrackError> errors;
-  for (const auto& [mode, est] : f.estimates) errors.push_back(ComputeTrackError(f.truth, est));
-  std::vector<std::string> modes;
-  for (const auto& [mode, est] : f.estimates) modes.push_back(mode);
-  const SharedScale scale = SharedScaleOf(extent.peak_m, modes);
+  std::vector<double> peak_m;
+  for (const auto& [mode, est] : f.estimates) {
+    errors.push_back(ComputeTrackError(f.truth, est));
+    peak_m.push_back(LargestError(errors.back()));
+  }
+  const MapExtent extent = MapExtentOf(nullptr, f.truth, f.estimates, peak_m, 2.0);
+  const Eigen::AlignedBox2d& box = extent.bounds_m;
+  const SharedScale scale = SharedScaleOf(peak_m, ModeNames(f.estimates));
   const double max_err = scale.max;
   MapMargins m;
   m.left_px = 30;
@@ -325,9 +333,7 @@ Canvas RenderTrack(const RunFigures& f) {
     }
     peaks.push_back(peak);
   }
-  std::vector<std::string> modes;
-  for (const auto& [mode, est] : f.estimates) modes.push_back(mode);
-  const SharedScale scale = SharedScaleOf(peaks, modes);
+  const SharedScale scale = SharedScaleOf(peaks, ModeNames(f.estimates));
   std::vector<double> all;
   for (std::size_t k = 0; k < errors.size(); ++k) {
     if (scale.far[k]) continue;
@@ -392,9 +398,7 @@ Canvas RenderRpeBoxes(const RunFigures& f) {
       if (std::isfinite(s.max)) peaks.back() = std::max(peaks.back(), s.max);
     }
   }
-  std::vector<std::string> names;
-  for (const auto& [mode, r] : f.report->runs) names.push_back(mode);
-  const SharedScale scale = SharedScaleOf(peaks, names);
+  const SharedScale scale = SharedScaleOf(peaks, ModeNames(f.report->runs));
   const double top = scale.max;
   std::sort(lengths.begin(), lengths.end());
   Axes ax = Panel(f.width_px, 110.0, 620.0, 0, 1, 0.0);

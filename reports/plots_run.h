@@ -37,6 +37,8 @@ struct TrackError {
   std::vector<double> t_s, along_m, lateral_m, norm_m;
 };
 TrackError ComputeTrackError(const Trajectory& truth, const Trajectory& estimate);
+// The largest finite norm_m (0 when there is none: no truth, no estimate).
+double LargestError(const TrackError& e);
 
 // Colour of an error value on a blue-green-yellow-red scale (0 = blue, max = red).
 Color ErrorColor(double value, double max);

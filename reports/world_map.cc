@@ -115,6 +115,13 @@ Eigen::Vector2d MapView::ToPixel(const Eigen::Vector2d& xy_m) const {
                          offset_px_.y() + (bounds_.max().y() - xy_m.y()) * scale_);
 }
 
+Eigen::AlignedBox2d MapView::PixelBounds() const {
+  Eigen::AlignedBox2d area;
+  area.extend(ToPixel(bounds_.min()));
+  area.extend(ToPixel(bounds_.max()));
+  return area;
+}
+
 Eigen::Vector2d MapView::ToWorld(const Eigen::Vector2d& pixel) const {
   return Eigen::Vector2d(bounds_.min().x() + (pixel.x() - offset_px_.x()) / scale_,
                          bounds_.max().y() - (pixel.y() - offset_px_.y()) / scale_);

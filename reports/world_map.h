@@ -38,6 +38,8 @@ class MapView {
   int width_px() const { return width_; }
   int height_px() const { return height_; }
   const Eigen::AlignedBox2d& bounds_m() const { return bounds_; }
+  // bounds_m() in pixels: the map's area of the image (where a figure clips its lines).
+  Eigen::AlignedBox2d PixelBounds() const;
   const MapMargins& margins() const { return margins_; }
 
  private:

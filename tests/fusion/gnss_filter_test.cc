@@ -315,24 +315,29 @@ TEST(GnssFilter, OdometryDriftIsCorrectedByExactGnss) {
 }
 
 // From 30 m on the odometry slips along the row by 1 cm per metre (5 cm per keyframe; a scan that
-// repeats every tree pitch) but claims 1 mm per keyframe: with the adaptive drift noise the running
+// repeats every tree pitch) but claims 1 mm per keyframe, with exact fixed fixes throughout.
+const auto kSlipsFrom30m = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+  return p + Eigen::Vector3d(0.01 * std::max(0.0, p.x() - 30.0), 0.0, 0.0);
+};
+void SlipAlongTheRow(Drive* d) {
+  d->Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  d->Run(60.0, kSlipsFrom30m, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+}
+
+// The slip of SlipAlongTheRow: with the adaptive drift noise the running
 // mean innovation scales the horizontal drift up and exact GNSS pulls the output back; without it
 // the output keeps the drift. (A jump past the innovation gate teaches nothing: it is a fault, and
 // 60 s of rejections re-align.)
 TEST(GnssFilter, AdaptiveDriftScaleFollowsAnOptimisticOdometry) {
-  auto drifting = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p + Eigen::Vector3d(0.01 * std::max(0.0, p.x() - 30.0), 0.0, 0.0);
-  };
   double error[2] = {0.0, 0.0};
   double scale[2] = {0.0, 0.0};
   for (int adaptive = 0; adaptive < 2; ++adaptive) {
     GnssFilterConfig c;
     c.drift_scale_max = adaptive ? 1e3 : 1.0;
     Drive d(c);
-    d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-    d.Run(60.0, drifting, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+    SlipAlongTheRow(&d);
     const Eigen::Vector3d p(d.t - 0.1, 0.0, 0.0);
-    error[adaptive] = (d.Output(drifting(p)) - p).norm();
+    error[adaptive] = (d.Output(kSlipsFrom30m(p)) - p).norm();
     scale[adaptive] = d.filter.drift_scale();
   }
   EXPECT_EQ(scale[0], 1.0);
@@ -352,14 +357,10 @@ TEST(GnssFilter, AScaledDriftKeepsTheTurnAboutTheSensor) {
   GnssFilterConfig c;
   c.drift_scale_max = 1e3;
   Drive d(c);
-  d.Run(30.0, kPerfectOdometry, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
-  const auto slipping = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p + Eigen::Vector3d(0.01 * std::max(0.0, p.x() - 30.0), 0.0, 0.0);
-  };
-  d.Run(60.0, slipping, kExact, GnssStatus::kFixed, 0.02, Drift(0.001, 0.0));
+  SlipAlongTheRow(&d);
   const double scale = d.filter.drift_scales().x();
   ASSERT_GT(scale, 10.0);
-  const Eigen::Vector3d at = slipping(Eigen::Vector3d(d.t, 0.0, 0.0));
+  const Eigen::Vector3d at = kSlipsFrom30m(Eigen::Vector3d(d.t, 0.0, 0.0));
   // The sensor's position turned by the correction, about W's origin (R_c p).
   const double q = (d.filter.Correction() * at - d.filter.x().segment<3>(4)).x();
   const double sigma = 0.1 * kDegToRad;
