@@ -108,7 +108,8 @@ std::string RenderCompareHtml(const std::vector<ComparedRun>& runs,
   h += "<table>\n<tr><th>run</th><th>scenario</th><th>seed</th><th>mode</th>"
        "<th>headline ATE rmse [m]</th><th>anchored [m]</th><th>aligned [m] (alignment)</th>"
        "<th>RPE rmse</th><th>drift [%/100 m]</th><th>row switches</th>"
-       "<th>worst outage error [m]</th><th>worst recovery [s]</th><th>checks</th></tr>\n";
+       "<th>worst outage error [m]</th><th>worst recovery [s]</th><th>checks</th>"
+       "<th>GNSS frame [m]</th></tr>\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ComparedRun& r = runs[i];
     for (const auto& [mode, m] : r.report.runs) {
@@ -116,19 +117,20 @@ std::string RenderCompareHtml(const std::vector<ComparedRun>& runs,
                        HtmlEscape(links[i]), HtmlEscape(r.label), HtmlEscape(r.report.scenario),
                        r.report.seed, HtmlEscape(mode));
       if (!m.failure.empty()) {
-        h += fmt::format("<td colspan=\"9\" class=\"fail\">FAILED: {}</td></tr>\n",
+        h += fmt::format("<td colspan=\"10\" class=\"fail\">FAILED: {}</td></tr>\n",
                          HtmlEscape(m.failure));
         continue;
       }
       h += fmt::format(
           "<td><b>{}</b> ({})</td><td>{}</td><td>{} ({})</td><td>{}</td><td>{}</td><td>{}</td>"
-          "<td>{}</td><td>{}</td><td class=\"{}\">{}</td></tr>\n",
+          "<td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
           HtmlNumber(m.Headline().trans_m.rmse, 3), HtmlEscape(m.headline),
           HtmlNumber(m.ate_anchored.trans_m.rmse, 3), HtmlNumber(m.ate.trans_m.rmse, 3),
           HtmlEscape(m.align), HtmlNumber(m.rpe.trans_m.rmse, 3),
           HtmlNumber(m.drift_pct_per_100m, 3), m.row_switches.count,
           HtmlNumber(WorstOutageError(m), 3), WorstRecovery(m), m.passed ? "pass" : "fail",
-          m.passed ? "pass" : "FAIL");
+          m.passed ? "pass" : "FAIL",
+          m.ate_gnss_frame ? HtmlNumber(m.ate_gnss_frame->trans_m.rmse, 3) : std::string());
     }
   }
   return h + "</table>\n</body></html>\n";

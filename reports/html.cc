@@ -294,13 +294,13 @@ std::string RenderSweepHtml(const SweepPage& page) {
   h += "<th>seed</th><th>mode</th><th>ATE anchored rmse [m]</th><th>ATE aligned rmse [m]</th>"
        "<th>alignment</th><th>rot anchored rmse [&deg;]</th><th>rot aligned rmse [&deg;]</th>"
        "<th>row switches</th><th>max outage error [m]</th><th>recovery [s]</th>"
-       "<th>checks</th></tr>\n";
+       "<th>checks</th><th>ATE GNSS frame rmse [m]</th></tr>\n";
   for (const SweepRow& r : page.rows) {
     h += fmt::format("<tr><td><a href=\"{0}/index.html\">{0}</a></td>", HtmlEscape(r.run_dir));
     for (const auto& [key, value] : r.values) h += "<td>" + HtmlEscape(value) + "</td>";
     h += fmt::format(
         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{}</td><td class=\"{}\">{}</td></tr>\n",
+        "<td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
         r.seed, HtmlEscape(r.mode),
         Headline(HtmlNumber(r.ate_anchored_trans_rmse_m, 3), r.headline == "anchored"),
         Headline(HtmlNumber(r.ate_trans_rmse_m, 3), r.headline != "anchored"), HtmlEscape(r.align),
@@ -309,7 +309,9 @@ std::string RenderSweepHtml(const SweepPage& page) {
                                     : HtmlNumber(r.ate_rot_rmse_deg, 3),
         r.row_switches, HtmlNumber(r.max_outage_error_m, 3),
         Recovery(r.recovery_s, r.recovery_scored), r.passed ? "pass" : "fail",
-        r.passed ? "pass" : "FAIL");
+        r.passed ? "pass" : "FAIL",
+        r.ate_gnss_frame_trans_rmse_m ? HtmlNumber(*r.ate_gnss_frame_trans_rmse_m, 3)
+                                      : std::string());
   }
   h += "</table>\n</body></html>\n";
   return h;

@@ -66,8 +66,9 @@ struct SweepPage {
 
 std::string RenderSweepHtml(const SweepPage& page);
 
-// sweep.csv text: run_dir,<varied keys...>,seed,mode,ate_trans_rmse_m,ate_rot_rmse_deg,
-// row_switches,max_outage_error_m,recovery_s,passed (recovery_s empty when never recovered).
+// sweep.csv text: run_dir,<varied keys...>,seed,mode,headline, the anchored and aligned ATE,
+// row_switches,max_outage_error_m,recovery_s,passed,ate_gnss_frame_trans_rmse_m (recovery_s
+// empty when never recovered, n/a when not scored; the GNSS-frame ATE empty without one).
 std::string FormatSweepCsv(const std::vector<SweepRow>& rows);
 
 // Escapes &, <, >, " for HTML text and attributes.

@@ -45,6 +45,10 @@ TEST(Compare, CsvRowsCarryTheHeadlineAndFailures) {
   runs[0].report.runs[0].second.ate_gnss_frame = AteBlock{};
   runs[0].report.runs[0].second.ate_gnss_frame->trans_m.rmse = 0.0625;
   EXPECT_NE(FormatCompareCsv(runs).find(",1,,0.062500\n"), std::string::npos);
+  // And in the page's last column, empty for a mode without one.
+  const std::string page = RenderCompareHtml(runs, {"a", "b"});
+  EXPECT_NE(page.find("pass</td><td>0.062</td></tr>"), std::string::npos) << page;
+  EXPECT_EQ(RenderCompareHtml(TwoRuns(), {"a", "b"}).find("<td>0.062</td>"), std::string::npos);
 }
 
 TEST(Compare, FigureAndPage) {

@@ -276,6 +276,13 @@ TEST(Html, EscapesAndSweepCsv) {
   // The GNSS-frame ATE where the mode has one.
   r.ate_gnss_frame_trans_rmse_m = 0.0625;
   EXPECT_NE(FormatSweepCsv({r}).find(",n/a,0,0.062500\n"), std::string::npos);
+  // And in the page's last column (empty for a mode without one).
+  SweepPage page;
+  page.title = "sweep";
+  page.rows = {r};
+  EXPECT_NE(RenderSweepHtml(page).find("FAIL</td><td>0.062</td></tr>"), std::string::npos);
+  page.rows.front().ate_gnss_frame_trans_rmse_m.reset();
+  EXPECT_NE(RenderSweepHtml(page).find("FAIL</td><td></td></tr>"), std::string::npos);
 }
 
 }  // namespace
