@@ -33,7 +33,7 @@ std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::Swee
   }
   for (std::size_t k = 0; k < grid.size(); ++k) {
     reports::SweepGridRow& g = grid[k];
-    std::vector<double> ate, outage, recovery;
+    std::vector<double> ate, outage, recovery, gnss_frame;
     for (const reports::SweepRow* r : members[k]) {
       ++g.seeds;
       g.passed += r->passed ? 1 : 0;
@@ -41,6 +41,7 @@ std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::Swee
       outage.push_back(r->max_outage_error_m);
       g.recovery_scored = r->recovery_scored;
       if (r->recovery_scored && r->recovery_s) recovery.push_back(*r->recovery_s);
+      if (r->ate_gnss_frame_trans_rmse_m) gnss_frame.push_back(*r->ate_gnss_frame_trans_rmse_m);
     }
     g.ate_median_m = metrics::Quantile(ate, 0.5);
     g.ate_p10_m = metrics::Quantile(ate, 0.1);
@@ -50,6 +51,7 @@ std::vector<reports::SweepGridRow> SweepGridRows(const std::vector<reports::Swee
     g.outage_p90_m = metrics::Quantile(outage, 0.9);
     g.recovered = static_cast<int>(recovery.size());
     if (!recovery.empty()) g.recovery_median_s = metrics::Quantile(recovery, 0.5);
+    if (!gnss_frame.empty()) g.ate_gnss_frame_median_m = metrics::Quantile(gnss_frame, 0.5);
   }
   return grid;
 }

@@ -110,7 +110,7 @@ std::string SweepGridTable(const std::vector<SweepGridRow>& grid) {
   for (const auto& [key, value] : grid.front().values) h += "<th>" + HtmlEscape(key) + "</th>";
   h += "<th>mode</th><th>seeds</th><th>headline ATE [m]: median [10 %, 90 %]</th>"
        "<th>max outage error [m]: median [10 %, 90 %]</th><th>recovery [s]: median "
-       "(recovered)</th><th>checks passed</th></tr>\n";
+       "(recovered)</th><th>checks passed</th><th>ATE GNSS frame [m]: median</th></tr>\n";
   for (const SweepGridRow& g : grid) {
     h += "<tr>";
     for (const auto& [key, value] : g.values) h += "<td>" + HtmlEscape(value) + "</td>";
@@ -120,11 +120,11 @@ std::string SweepGridTable(const std::vector<SweepGridRow>& grid) {
                                          g.recovered, g.seeds);
     h += fmt::format(
         "<td>{}</td><td>{}</td><td>{} [{}, {}]</td><td>{} [{}, {}]</td><td>{}</td>"
-        "<td class=\"{}\">{} of {}</td></tr>\n",
+        "<td class=\"{}\">{} of {}</td><td>{}</td></tr>\n",
         HtmlEscape(g.mode), g.seeds, HtmlNumber(g.ate_median_m, 3), HtmlNumber(g.ate_p10_m, 3),
         HtmlNumber(g.ate_p90_m, 3), HtmlNumber(g.outage_median_m, 3), HtmlNumber(g.outage_p10_m, 3),
         HtmlNumber(g.outage_p90_m, 3), recovery, g.passed == g.seeds ? "pass" : "fail", g.passed,
-        g.seeds);
+        g.seeds, Opt(g.ate_gnss_frame_median_m, 3, ""));
   }
   return h + "</table>\n";
 }
@@ -309,9 +309,7 @@ std::string RenderSweepHtml(const SweepPage& page) {
                                     : HtmlNumber(r.ate_rot_rmse_deg, 3),
         r.row_switches, HtmlNumber(r.max_outage_error_m, 3),
         Recovery(r.recovery_s, r.recovery_scored), r.passed ? "pass" : "fail",
-        r.passed ? "pass" : "FAIL",
-        r.ate_gnss_frame_trans_rmse_m ? HtmlNumber(*r.ate_gnss_frame_trans_rmse_m, 3)
-                                      : std::string());
+        r.passed ? "pass" : "FAIL", Opt(r.ate_gnss_frame_trans_rmse_m, 3, ""));
   }
   h += "</table>\n</body></html>\n";
   return h;

@@ -55,6 +55,8 @@ struct SweepGridRow {
   std::optional<double> recovery_median_s;  // over the seeds that recovered; null: none did
   int recovered = 0;                        // seeds whose recovery was scored and happened
   bool recovery_scored = true;
+  // The GNSS-frame ATE's median over the seeds that have one (a GLIO core that uses GNSS).
+  std::optional<double> ate_gnss_frame_median_m;
 };
 
 struct SweepPage {

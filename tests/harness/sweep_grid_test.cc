@@ -1,8 +1,10 @@
 // Tests harness/sweep_report SweepGridRows: per grid point and mode, the median and 10-90 % of
-// the headline ATE over the seeds (hand-computed), recovery only where scored, seeds passed.
+// the headline ATE over the seeds (hand-computed), recovery only where scored, seeds passed, the
+// GNSS-frame ATE where a mode has one.
 #include <gtest/gtest.h>
 
 #include "harness/sweep_report.h"
+#include "reports/html.h"
 
 namespace harness {
 namespace {
@@ -18,6 +20,7 @@ reports::SweepRow Row(const std::string& value, const std::string& mode, double 
   r.recovery_scored = mode == "glio";
   if (r.recovery_scored && ate < 0.45) r.recovery_s = 10.0 * ate;
   r.passed = pass;
+  if (mode == "glio") r.ate_gnss_frame_trans_rmse_m = 2.0 * ate;
   return r;
 }
 
@@ -40,9 +43,18 @@ TEST(SweepGrid, MedianAndPercentilesPerGridPointAndMode) {
   EXPECT_EQ(g.recovered, 4);  // the 0.5 m seed never recovered
   ASSERT_TRUE(g.recovery_median_s.has_value());
   EXPECT_NEAR(*g.recovery_median_s, 2.5, 1e-12);
+  ASSERT_TRUE(g.ate_gnss_frame_median_m.has_value());
+  EXPECT_NEAR(*g.ate_gnss_frame_median_m, 0.6, 1e-12);
   EXPECT_EQ(grid[1].mode, "lio");
   EXPECT_NEAR(grid[1].ate_median_m, 0.7, 1e-12);  // lio's headline is the aligned ATE
   EXPECT_FALSE(grid[1].recovery_scored);
+  EXPECT_FALSE(grid[1].ate_gnss_frame_median_m.has_value());  // lio has no GNSS frame
+  // The page's grid table: the median in its last column, empty for lio.
+  reports::SweepPage page;
+  page.grid = grid;
+  const std::string html = reports::RenderSweepHtml(page);
+  EXPECT_NE(html.find("4 of 5</td><td>0.600</td></tr>"), std::string::npos) << html;
+  EXPECT_NE(html.find("1 of 1</td><td></td></tr>"), std::string::npos) << html;
   EXPECT_EQ(grid[2].values[0].second, "20");
 }
 
