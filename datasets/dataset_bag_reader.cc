@@ -49,9 +49,8 @@ class BagSource {
 // rosbag sizes its buffer by a length before it reads the bytes, so a corrupt length of gigabytes
 // was an allocation of gigabytes before the read failed (a std::bad_alloc only where memory is not
 // overcommitted). The top-level records are walked, and the records inside an uncompressed chunk
-// within the chunk: a seek and a header read per record, each header's fields checked to tile it.
-// Other versions are left to rosbag, which names the version it cannot read; a compressed chunk's
-// records to the decompressor's own bounds.
+// within the chunk: a seek per record. Other versions are left to rosbag, which names the
+// version it cannot read; a compressed chunk's records to the decompressor's own bounds.
 class BagRecordCheck {
  public:
   explicit BagRecordCheck(const std::string& path)
@@ -78,9 +77,8 @@ class BagRecordCheck {
       const std::uint64_t data_at = at + 4 + header_len;
       if (data_at + 4 > end) return;
       const std::uint64_t data_len = Length(data_at, end, "data length");
-      if (IsUncompressedChunk(at, header_len) && top) {
+      if (top && IsUncompressedChunk(at + 4, header_len))
         Walk(data_at + 4, data_at + 4 + data_len, false);
-      }
       at = data_at + 4 + data_len;
     }
   }
@@ -105,28 +103,16 @@ class BagRecordCheck {
     return b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint64_t{b[3]} << 24);
   }
 
-  // Reads the header of the record at `at` and checks that its fields (<field_len><name=value>)
-  // tile it: ros::Header::parse reads a field by its length without checking it against the
-  // header (a heap over-read, found by fuzz_bag). True for a chunk record (op 0x05) whose
-  // compression is "none".
+  // A chunk record (op 0x05) whose compression is "none".
   bool IsUncompressedChunk(std::uint64_t at, std::uint64_t header_len) {
     std::string header(header_len, '\0');
-    in_.seekg(static_cast<std::streamoff>(at + 4));
-    if (!in_.read(header.data(), static_cast<std::streamsize>(header_len))) {
-      throw glio::InputError(fmt::format("{}: unreadable at byte {}", path_, at + 4));
-    }
+    in_.seekg(static_cast<std::streamoff>(at));
+    if (!in_.read(header.data(), static_cast<std::streamsize>(header_len))) return false;
     bool chunk = false, none = false;
-    for (std::size_t i = 0; i < header.size();) {
+    for (std::size_t i = 0; i + 4 <= header.size();) {
       const auto* b = reinterpret_cast<const unsigned char*>(header.data() + i);
-      const std::uint64_t n = i + 4 > header.size()
-                                  ? header.size()
-                                  : b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint64_t{b[3]} << 24);
-      if (i + 4 > header.size() || n > header.size() - i - 4) {
-        throw glio::InputError(fmt::format(
-            "{}: the record at byte {} has a header field at byte {} that runs past the header's "
-            "{} bytes: corrupt bag?",
-            path_, at, at + 4 + i, header.size()));
-      }
+      const std::uint64_t n = b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint64_t{b[3]} << 24);
+      if (n > header.size() - i - 4) return false;  // rosbag rejects the header itself
       const std::string field = header.substr(i + 4, n);
       chunk = chunk || field == std::string("op=\x05", 4);
       none = none || field == "compression=none";

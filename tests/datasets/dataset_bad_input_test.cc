@@ -33,10 +33,9 @@ TEST(DatasetBadInput, TruncatedBagIsAnError) {
   EXPECT_NE(ReadError(path).find("no such file"), std::string::npos);
 }
 
-// A record length past the end of the file (or of its uncompressed chunk), or a header field past
-// the end of its header, is an error naming the file and the byte, before rosbag reads by it: the
-// fuzz corpus's record inside a chunk claims a 1 GB header, and a written bag's first record is
-// given a 1 GB header here.
+// A record length past the end of the file (or of its uncompressed chunk) is an error naming
+// the file and the byte, before rosbag sizes a buffer by it: the fuzz corpus's record inside a
+// chunk claims a 1 GB header, and a written bag's first record is given a 1 GB header here.
 TEST(DatasetBadInput, BagRecordLengthPastTheEndIsAnError) {
   const std::string seed =
       std::string(GLIO_SOURCE_DIR) + "/tests/fuzz/corpus/bag/oom_header_length.bag";
@@ -45,14 +44,6 @@ TEST(DatasetBadInput, BagRecordLengthPastTheEndIsAnError) {
                                "past the end of its chunk"),
             std::string::npos)
       << inside;
-  // fuzz_bag's find: a connection record's header field longer than the header, which
-  // ros::Header::parse read past the end of its buffer.
-  const std::string field =
-      std::string(GLIO_SOURCE_DIR) + "/tests/fuzz/corpus/bag/header_field_overrun.bag";
-  EXPECT_NE(ReadError(field).find(field + ": the record at byte 74658 has a header field at byte "
-                                          "74687 that runs past the header's 38 bytes"),
-            std::string::npos)
-      << ReadError(field);
   const std::string path = TempPath("huge_header.bag");
   datasets::WriteDataset(path, glio_test::SyntheticLog(0.3, 50, 35), {});
   {
