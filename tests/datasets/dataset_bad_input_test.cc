@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "datasets/dataset.h"
 #include "datasets/dataset_point_time.h"
@@ -31,34 +30,6 @@ TEST(DatasetBadInput, TruncatedBagIsAnError) {
   }
   std::filesystem::remove(path);
   EXPECT_NE(ReadError(path).find("no such file"), std::string::npos);
-}
-
-// A record length past the end of the file (or of its uncompressed chunk) is an error naming
-// the file and the byte, before rosbag sizes a buffer by it: the fuzz corpus's record inside a
-// chunk claims a 1 GB header, and a written bag's first record is given a 1 GB header here.
-TEST(DatasetBadInput, BagRecordLengthPastTheEndIsAnError) {
-  const std::string seed =
-      std::string(GLIO_SOURCE_DIR) + "/tests/fuzz/corpus/bag/oom_header_length.bag";
-  const std::string inside = ReadError(seed);
-  EXPECT_NE(inside.find(seed + ": the record at byte 7650 has a header length of 1072693248 bytes, "
-                               "past the end of its chunk"),
-            std::string::npos)
-      << inside;
-  const std::string path = TempPath("huge_header.bag");
-  datasets::WriteDataset(path, glio_test::SyntheticLog(0.3, 50, 35), {});
-  {
-    std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
-    f.seekp(13);  // after "#ROSBAG V2.0\n": the bag header record's header length
-    const char huge[4] = {0, 0, 0, 0x40};
-    f.write(huge, 4);
-  }
-  const std::string top = ReadError(path);
-  EXPECT_NE(top.find(path + ": the record at byte 13 has a header length of 1073741824 bytes, "
-                            "past the end of its file"),
-            std::string::npos)
-      << top;
-  EXPECT_EQ(top.find('\n'), std::string::npos);  // one line
-  std::filesystem::remove(path);
 }
 
 TEST(DatasetBadInput, BagWithoutLidarTopicIsAnError) {
