@@ -15,6 +15,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 # MCAP chunk compression (LZ4 frames, Zstandard): liblz4-dev, libzstd-dev.
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+# A ROS1 bag's bz2 chunks, decompressed to check them before rosbag reads them: libbz2-dev.
+find_package(BZip2 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_path(STB_INCLUDE_DIR stb/stb_easy_font.h REQUIRED)
 add_library(glio_stb INTERFACE)

@@ -3,4 +3,4 @@
 # No simulator, so `glio replay` of a real recording links none.
 glio_module(glio_datasets
   PUBLIC_LIBS glio_fusion_types glio_sensor_message glio_reports glio_common
-  PRIVATE_LIBS glio_rosbag yaml-cpp fmt::fmt PkgConfig::LZ4 PkgConfig::ZSTD)
+  PRIVATE_LIBS glio_rosbag yaml-cpp fmt::fmt PkgConfig::LZ4 PkgConfig::ZSTD BZip2::BZip2)

@@ -35,6 +35,12 @@ std::unique_ptr<FormatWriter> OpenMcapWriter(const std::string& path,
 std::unique_ptr<FormatWriter> OpenKittiWriter(const std::string& path,
                                               const DatasetMetadata& metadata);
 
+// Throws glio::InputError naming the file and the byte where a bag breaks the version 2.0 format
+// in a way rosbag_storage would not survive (datasets/dataset_bag_check.cc): lengths past their
+// file or chunk, header fields past their header, index entries off the chunk's records, a chunk
+// that does not decompress to its size. ReadBag calls it before rosbag opens the file.
+void CheckBagStructure(const std::string& path);
+
 ReadReport ReadBag(const std::string& path,
                    const ReadOptions& options,
                    const MessageSink& sink,

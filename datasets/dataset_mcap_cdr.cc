@@ -1,5 +1,6 @@
-// CDR encoding and decoding of the ROS 2 messages of the MCAP datasets: one Serialize per type,
-// run by a writing or a reading archive, so that both directions share the field order.
+// CDR encoding and decoding of the ROS 2 messages of the MCAP datasets, and the decoding of the
+// same messages in ROS1 serialization (bags): one Serialize per type, run by a writing or a
+// reading archive, so that every direction and encoding shares the field order.
 #include "datasets/dataset_mcap_cdr.h"
 
 #include <fmt/format.h>
@@ -16,7 +17,8 @@
 
 #include "datasets/dataset.h"
 
-namespace datasets::internal::mcap {
+namespace datasets::internal {
+namespace mcap {
 namespace {
 
 class CdrWriter {
@@ -50,6 +52,7 @@ class CdrWriter {
   void PrimArray(const Array& a) {
     for (const auto& v : a) Prim(v);
   }
+  void Seq(std::uint32_t) {}  // ROS 2's std_msgs/Header has no seq
   template <class T, class Fn>
   void StructSeq(const std::vector<T>& v, Fn&& each) {
     Prim(static_cast<std::uint32_t>(v.size()));
@@ -68,16 +71,27 @@ class CdrWriter {
   std::size_t origin_ = 0;
 };
 
-class CdrReader {
+// Reads a message in CDR (kCdr: after the encapsulation header, each primitive aligned to its
+// size, strings with their NUL) or in ROS1 serialization (the same fields in the same order,
+// packed, strings without a NUL, std_msgs/Header with its seq and ros::Time as two uint32),
+// every length checked against the bytes left before anything is sized by it: roscpp's own
+// deserializer resizes a vector by its count before it reads the elements (a corrupt count of a
+// ROS1 bag's /tf_static asked for 478 GB, found by tests/fuzz/fuzz_bag.cc).
+class MessageReader {
  public:
-  CdrReader(const std::uint8_t* data, std::size_t size, const std::string& where)
-      : data_(data), size_(size), where_(where) {
+  enum Encoding { kCdr, kRos1 };
+  MessageReader(Encoding encoding,
+                const std::uint8_t* data,
+                std::size_t size,
+                const std::string& where)
+      : encoding_(encoding), data_(data), size_(size), where_(where) {
+    if (encoding_ == kRos1) return;
     if (size < 4 || data[0] != 0x00 || data[1] != 0x01) {
       throw glio::InputError(fmt::format(
           "{}: CDR encapsulation {}: expected 00 01 (little-endian CDR, a ROS 2 message)", where,
           size < 2 ? std::string("missing") : fmt::format("{:02x} {:02x}", data[0], data[1])));
     }
-    pos_ = 4;
+    pos_ = origin_ = 4;
   }
   template <class T>
   void Prim(T& v) {
@@ -85,16 +99,20 @@ class CdrReader {
     std::memcpy(&v, Take(sizeof(T)), sizeof(T));
   }
   void Time(ros::Time& t) {
-    std::int32_t sec = 0;
+    std::int32_t sec = 0;  // ROS 2 builtin_interfaces/Time; ROS1's uint32 has the same bytes
     Prim(sec);
     Prim(t.nsec);
     t.sec = static_cast<std::uint32_t>(sec);
+  }
+  // std_msgs/Header's seq: ROS1 only.
+  void Seq(std::uint32_t& seq) {
+    if (encoding_ == kRos1) Prim(seq);
   }
   void Str(std::string& s) {
     std::uint32_t n = 0;
     Prim(n);
     const auto* p = reinterpret_cast<const char*>(Take(n));
-    s.assign(p, n > 0 && p[n - 1] == '\0' ? n - 1 : n);
+    s.assign(p, encoding_ == kCdr && n > 0 && p[n - 1] == '\0' ? n - 1 : n);
   }
   template <class T>
   void PrimSeq(std::vector<T>& v) {
@@ -106,7 +124,7 @@ class CdrReader {
     }
     Align(sizeof(T));
     if (n > (size_ - pos_) / sizeof(T)) Fail(std::uint64_t{n} * sizeof(T));
-    v.resize(n);
+    v.resize(n);  // unaligned in ROS1 data: copied, not cast
     std::memcpy(v.data(), Take(n * sizeof(T)), n * sizeof(T));
   }
   template <class Array>
@@ -124,7 +142,8 @@ class CdrReader {
 
  private:
   void Align(std::size_t n) {
-    const std::size_t rel = pos_ - 4;
+    if (encoding_ == kRos1) return;
+    const std::size_t rel = pos_ - origin_;
     const std::size_t pad = (n - rel % n) % n;
     if (pad > size_ - pos_) Fail(pad);
     pos_ += pad;
@@ -137,18 +156,21 @@ class CdrReader {
   }
   [[noreturn]] void Fail(std::uint64_t n) const {
     throw glio::InputError(
-        fmt::format("{}: CDR data of {} bytes ends at byte {}: expected {} more "
+        fmt::format("{}: {} data of {} bytes ends at byte {}: expected {} more "
                     "bytes (truncated message or another type)",
-                    where_, size_, pos_, n));
+                    where_, encoding_ == kCdr ? "CDR" : "ROS1 message", size_, pos_, n));
   }
+  Encoding encoding_;
   const std::uint8_t* data_;
   std::size_t size_;
   std::size_t pos_ = 0;
+  std::size_t origin_ = 0;
   const std::string& where_;
 };
 
 template <class A>
 void Serialize(A& a, std_msgs::Header& h) {
+  a.Seq(h.seq);
   a.Time(h.stamp);
   a.Str(h.frame_id);
 }
@@ -266,21 +288,30 @@ void EncodeCdr(const M& msg, std::vector<std::uint8_t>* out) {
 
 template <class M>
 void DecodeCdr(const std::uint8_t* data, std::size_t size, const std::string& where, M* msg) {
-  CdrReader reader(data, size, where);
+  MessageReader reader(MessageReader::kCdr, data, size, where);
   Serialize(reader, *msg);
 }
 
-#define GLIO_CDR_TYPE(T)                                            \
-  template void EncodeCdr<T>(const T&, std::vector<std::uint8_t>*); \
-  template void DecodeCdr<T>(const std::uint8_t*, std::size_t, const std::string&, T*);
-GLIO_CDR_TYPE(sensor_msgs::PointCloud2)
-GLIO_CDR_TYPE(sensor_msgs::Imu)
-GLIO_CDR_TYPE(sensor_msgs::NavSatFix)
-GLIO_CDR_TYPE(nav_msgs::Odometry)
-GLIO_CDR_TYPE(geometry_msgs::PoseStamped)
-GLIO_CDR_TYPE(tf2_msgs::TFMessage)
-GLIO_CDR_TYPE(std_msgs::String)
-GLIO_CDR_TYPE(std_msgs::Float64MultiArray)
-#undef GLIO_CDR_TYPE
+}  // namespace mcap
 
-}  // namespace datasets::internal::mcap
+template <class M>
+void DecodeRos1(const std::uint8_t* data, std::size_t size, const std::string& where, M* msg) {
+  mcap::MessageReader reader(mcap::MessageReader::kRos1, data, size, where);
+  mcap::Serialize(reader, *msg);
+}
+
+#define GLIO_MESSAGE_TYPE(T)                                                                  \
+  template void mcap::EncodeCdr<T>(const T&, std::vector<std::uint8_t>*);                     \
+  template void mcap::DecodeCdr<T>(const std::uint8_t*, std::size_t, const std::string&, T*); \
+  template void DecodeRos1<T>(const std::uint8_t*, std::size_t, const std::string&, T*);
+GLIO_MESSAGE_TYPE(sensor_msgs::PointCloud2)
+GLIO_MESSAGE_TYPE(sensor_msgs::Imu)
+GLIO_MESSAGE_TYPE(sensor_msgs::NavSatFix)
+GLIO_MESSAGE_TYPE(nav_msgs::Odometry)
+GLIO_MESSAGE_TYPE(geometry_msgs::PoseStamped)
+GLIO_MESSAGE_TYPE(tf2_msgs::TFMessage)
+GLIO_MESSAGE_TYPE(std_msgs::String)
+GLIO_MESSAGE_TYPE(std_msgs::Float64MultiArray)
+#undef GLIO_MESSAGE_TYPE
+
+}  // namespace datasets::internal

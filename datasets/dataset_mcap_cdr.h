@@ -37,3 +37,14 @@ std::string RosTypeName(const std::string& ros2_type);
 std::string Ros2MsgSchema(const std::string& type);
 
 }  // namespace datasets::internal::mcap
+
+namespace datasets::internal {
+
+// Decodes a message in ROS1 serialization (a bag's message data: the fields of EncodeCdr's
+// types packed little-endian, strings and sequences after a uint32 count, std_msgs/Header with
+// its seq), every count checked against the bytes left; throws glio::InputError
+// "<where>: <what was expected>".
+template <class M>
+void DecodeRos1(const std::uint8_t* data, std::size_t size, const std::string& where, M* msg);
+
+}  // namespace datasets::internal

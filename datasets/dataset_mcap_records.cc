@@ -130,24 +130,40 @@ namespace {
 std::string DecompressLz4(const std::uint8_t* data,
                           std::size_t data_size,
                           std::vector<std::uint8_t>* out) {
-  LZ4F_dctx* ctx = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) return "no lz4 context";
+  // One context per thread, reset for each frame: a context allocates its block buffers (4 MiB
+  // for a bag's frames) when it reads a frame's header, and decodes a block shorter than that
+  // buffer through it, so a new context per chunk faulted those pages in for every chunk (a
+  // 400 MB LZ4 bag: 0.7 s to decompress, 0.2 s with the context kept).
+  struct Context {
+    LZ4F_dctx* ctx = nullptr;
+    ~Context() { LZ4F_freeDecompressionContext(ctx); }
+  };
+  thread_local Context context;
+  if (context.ctx == nullptr &&
+      LZ4F_isError(LZ4F_createDecompressionContext(&context.ctx, LZ4F_VERSION))) {
+    context.ctx = nullptr;
+    return "no lz4 context";
+  }
+  LZ4F_dctx* ctx = context.ctx;
+  LZ4F_resetDecompressionContext(ctx);
   std::size_t in_pos = 0, out_pos = 0, hint = 1;
   std::string error;
+  // The whole output is one buffer that stays in place (LZ4F skips its dictionary copies).
+  LZ4F_decompressOptions_t options{};
+  options.stableDst = 1;
   while (hint != 0 && error.empty()) {
     std::size_t in_n = data_size - in_pos, out_n = out->size() - out_pos;
     if (in_n == 0) {
       error = "the lz4 frame ends early";
       break;
     }
-    hint = LZ4F_decompress(ctx, out->data() + out_pos, &out_n, data + in_pos, &in_n, nullptr);
+    hint = LZ4F_decompress(ctx, out->data() + out_pos, &out_n, data + in_pos, &in_n, &options);
     if (LZ4F_isError(hint)) error = std::string("lz4: ") + LZ4F_getErrorName(hint);
     in_pos += in_n;
     out_pos += out_n;
     if (error.empty() && hint != 0 && in_n == 0 && out_n == 0)
       error = "lz4 output larger than declared";
   }
-  LZ4F_freeDecompressionContext(ctx);
   if (error.empty() && out_pos != out->size()) error = "lz4 output shorter than declared";
   return error;
 }

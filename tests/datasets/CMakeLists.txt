@@ -1,1 +1,1 @@
-glio_module_tests(datasets LIBS glio_datasets)
+glio_module_tests(datasets LIBS glio_datasets glio_rosbag fmt::fmt)
