@@ -7,10 +7,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/cli_common.h"
 #include "common/input_error.h"
 #include "datasets/dataset.h"
+#include "datasets/dataset_checks.h"
 #include "harness/loop.h"
 #include "harness/progress.h"
 #include "harness/run.h"
@@ -27,6 +29,7 @@ struct ReplayArgs {
   std::string mode = "glio";
   std::string preset;
   std::string lidar_topic, imu_topic, gnss_topic, truth_topic;
+  std::vector<double> truth_origin;  // lat, lon, alt
   int threads = 0;
   bool quiet = false;
 };
@@ -39,6 +42,13 @@ void Replay(const ReplayArgs& args) {
     config = LoadScenarioArgs(scenario_args).fusion;  // the fusion.* keys of a scenario file
   }
   config.mode = harness::ParseMode(args.mode);
+  std::optional<fusion::Geodetic> truth_origin;
+  if (!args.truth_origin.empty()) {
+    truth_origin =
+        fusion::Geodetic{args.truth_origin[0], args.truth_origin[1], args.truth_origin[2]};
+    const std::string error = datasets::ImpossibleTruthOrigin(*truth_origin);
+    if (!error.empty()) throw glio::InputError("--truth-origin: " + error);
+  }
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) {
     threads.emplace(tbb::global_control::max_allowed_parallelism,
@@ -69,6 +79,12 @@ void Replay(const ReplayArgs& args) {
   gt = args.gt_path.empty() ? result.truth
                             : replay::ReadGroundTruthFile(args.gt_path, result.scan_stamps_s,
                                                           result.metadata.extrinsics.T_body_lidar);
+  // The dataset's truth_origin is of its own truth only; a --gt file's frame is the user's to name.
+  if (truth_origin) {
+    options.truth_origin = truth_origin;
+  } else if (args.gt_path.empty()) {
+    options.truth_origin = result.metadata.truth_origin;
+  }
   const double n = static_cast<double>(result.scan_ms.size());
   const std::string speed =
       fmt::format("{:.1f} scans/s", result.fusion_s > 0 ? n / result.fusion_s : 0.0);
@@ -124,6 +140,13 @@ void RegisterReplay(CLI::App& app) {
                   "Ground truth for metrics: TUM (t x y z qx qy qz qw) or KITTI 3x4 per scan "
                   "(default: the dataset's own truth)")
       ->type_name("FILE");
+  cmd->add_option("--truth-origin", args->truth_origin,
+                  "Geodetic origin of the truth's east-north-up frame, for the ATE in the GNSS "
+                  "frame: LAT,LON,ALT (deg, deg, m ellipsoidal; default: the dataset's, which "
+                  "glio record writes; none for a --gt file)")
+      ->type_name("LAT,LON,ALT")
+      ->delimiter(',')
+      ->expected(3);
   cmd->add_option("--out", args->out_dir, "Run folder to write (default replay_out)")
       ->type_name("DIR");
   cmd->add_option("--mode", args->mode, "Fusion mode (default glio)")

@@ -277,6 +277,10 @@ std::string MetadataToYaml(const DatasetMetadata& m) {
   out << fmt::format("T_body_lidar: {}\n", PoseRow(m.extrinsics.T_body_lidar));
   out << fmt::format("T_body_imu: {}\n", PoseRow(m.extrinsics.T_body_imu));
   out << fmt::format("T_body_antenna: {}\n", PoseRow(m.extrinsics.T_body_antenna));
+  if (m.truth_origin) {
+    out << fmt::format("truth_origin: [{:.17g}, {:.17g}, {:.17g}]  # lat deg, lon deg, alt m\n",
+                       m.truth_origin->lat_deg, m.truth_origin->lon_deg, m.truth_origin->alt_m);
+  }
   return out.str();
 }
 
@@ -303,6 +307,18 @@ bool MetadataFromYaml(const std::string& text, const std::string& where, Dataset
           fmt::format("{}: cloud_layout must be velodyne, robosense, ouster or xyzi", where));
     }
     if (root["source"]) m->source = root["source"].as<std::string>();
+    if (const YAML::Node o = root["truth_origin"]) {
+      const int line = o.Mark().line + 1;
+      if (!o.IsSequence() || o.size() != 3) {
+        throw glio::InputError(fmt::format(
+            "{}:{}: truth_origin must be [lat_deg, lon_deg, alt_m] (WGS84, ellipsoidal height)",
+            where, line));
+      }
+      const fusion::Geodetic g{o[0].as<double>(), o[1].as<double>(), o[2].as<double>()};
+      const std::string error = ImpossibleTruthOrigin(g);
+      if (!error.empty()) throw glio::InputError(fmt::format("{}:{}: {}", where, line, error));
+      m->truth_origin = g;
+    }
     if (const YAML::Node f = root["frames"]) {
       if (f["world"]) m->frames.world = f["world"].as<std::string>();
       if (f["body"]) m->frames.body = f["body"].as<std::string>();

@@ -12,7 +12,8 @@
 //                        satellites used (NavSatFix has no field for it)
 //   /ground_truth/odom   nav_msgs/Odometry, frame "world", child "base_link": T_world_body
 //   /tf_static           tf2_msgs/TFMessage: base_link -> lidar, imu, gnss (the Extrinsics)
-//   /glio/metadata       std_msgs/String, YAML: lidar model, rate, cloud layout, source
+//   /glio/metadata       std_msgs/String, YAML: lidar model, rate, cloud layout, source, frames,
+//                        exact extrinsics, the truth frame's geodetic origin (truth_origin)
 //   /glio/exact_stamps   std_msgs/Float64MultiArray, one per stream (lidar, imu, gnss, truth)
 //                        at close: layout.dim[0].label = the stream's topic, data = the exact
 //                        double stamps in write order (ROS time keeps whole nanoseconds only;
@@ -47,7 +48,7 @@
 //   ground_truth.tum           T_world_body at full truth rate (TUM: t x y z qx qy qz qw)
 //   imu.csv, gnss.csv          one sample per line, header row
 //   calib.yaml                 extrinsics (T_body_lidar, T_body_imu, T_body_antenna), frames,
-//                              lidar model
+//                              lidar model, truth_origin (the metadata YAML of the bag)
 //
 // Stamps round-trip exactly in both formats (bag: /glio/exact_stamps; KITTI: the shortest
 // decimal that reads back as the same double), and so does the ground truth (the quaternions
@@ -58,6 +59,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -108,6 +110,9 @@ struct DatasetMetadata {
   double lidar_rate_hz = 10.0;
   CloudLayout cloud_layout = CloudLayout::kVelodyne;
   std::string source;  // free text: scenario name and seed, or the original recording
+  // The geodetic origin of the truth's frame, east-north-up about it (a simulated recording: the
+  // orchard's origin), so that a replay can score the estimate in the GNSS frame; none: unknown.
+  std::optional<fusion::Geodetic> truth_origin;
 };
 
 // A whole recording in memory (tests, short stretches). Long recordings stream instead.

@@ -61,6 +61,17 @@ std::string ImpossiblePose(const Eigen::Isometry3d& T) {
   return "";
 }
 
+std::string ImpossibleTruthOrigin(const fusion::Geodetic& g) {
+  if (!(std::abs(g.lat_deg) <= 84.0) || !(std::abs(g.lon_deg) <= 180.0) ||
+      !(g.alt_m >= kMinAltitude_m && g.alt_m <= kMaxAltitude_m)) {
+    return fmt::format(
+        "truth_origin [{:.9g}, {:.9g}, {:.6g}]: expected a latitude within +-84 deg, a longitude "
+        "within +-180 deg and an altitude in [{}, {}] m",
+        g.lat_deg, g.lon_deg, g.alt_m, kMinAltitude_m, kMaxAltitude_m);
+  }
+  return "";
+}
+
 std::string ImpossibleLidarRate(double rate_hz) {
   if (!(rate_hz > 0.0 && rate_hz <= 100.0)) {
     return fmt::format("lidar_rate_hz: {:.6g} not in (0, 100]", rate_hz);

@@ -44,4 +44,9 @@ std::string ImpossiblePose(const Eigen::Isometry3d& T);
 // "" when the LiDAR rate is usable (finite, in (0, 100] Hz), else why.
 std::string ImpossibleLidarRate(double rate_hz);
 
+// "" when a truth frame's geodetic origin is usable, else why: latitude within +-84 deg (the
+// orchard's own bound, worlds/world_config.h: the Gauss-Krueger plane of the core's G holds
+// there), longitude within +-180 deg, altitude within the antenna bounds above.
+std::string ImpossibleTruthOrigin(const fusion::Geodetic& g);
+
 }  // namespace datasets

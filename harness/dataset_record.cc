@@ -16,6 +16,8 @@ datasets::DatasetMetadata RecordMetadata(const Scenario& scenario, datasets::Clo
   metadata.lidar_rate_hz = scenario.lidar.rate_hz;
   metadata.source = scenario.name + " seed " + std::to_string(scenario.seed);
   metadata.extrinsics = MakeSimSetup(scenario).extrinsics;
+  const worlds::OriginConfig& origin = scenario.world.origin;  // the truth's ENU frame
+  metadata.truth_origin = fusion::Geodetic{origin.lat_deg, origin.lon_deg, origin.alt_m};
   return metadata;
 }
 

@@ -17,10 +17,10 @@
 #include "feed/core_counts.h"
 #include "feed/feeder.h"
 #include "harness/fault_scores.h"
-#include "harness/gnss_frame.h"
 #include "harness/simulation.h"
 #include "metrics/metrics_anchor.h"
 #include "metrics/mode_traits.h"
+#include "replay/gnss_frame.h"
 
 namespace harness {
 
@@ -133,8 +133,9 @@ void FinishCore(const reports::Trajectory& truth,
   c->run.estimate_orchard = ToTrajectory(poses, c->run.T_orchard_world);
   if (core != nullptr && c->run.core_mode && metrics::TraitsOf(c->run.mode).uses_gnss) {
     if (const std::optional<fusion::Geodetic> origin = core->GnssOrigin()) {
-      c->run.estimate_gnss_frame =
-          EstimateInGnssFrame(poses, c->run.records, *origin, world_origin);
+      c->run.estimate_gnss_frame = replay::EstimateInGnssFrame(
+          poses, c->run.records, *origin,
+          fusion::Geodetic{world_origin.lat_deg, world_origin.lon_deg, world_origin.alt_m});
     }
   }
 }

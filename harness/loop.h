@@ -36,7 +36,7 @@ struct ModeRun {
   reports::Trajectory estimate_orchard;  // the same, anchored in the orchard frame (below)
   Eigen::Isometry3d T_orchard_world = Eigen::Isometry3d::Identity();
   // A built-in core that uses GNSS: the same in the orchard frame through its own T_W_G, with no
-  // anchor (harness/gnss_frame.h); empty for the others and before the core had T_W_G.
+  // anchor (replay/gnss_frame.h); empty for the others and before the core had T_W_G.
   reports::Trajectory estimate_gnss_frame;
   std::vector<fusion::ScanRecord> records;
   fusion::FaultCounters faults;

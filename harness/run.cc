@@ -52,7 +52,7 @@ metrics::RunMetrics ScoreModeRun(const LoopResult& loop,
     }
   }
   metrics::RunMetrics m = metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
-  // In the GNSS frame, through the core's own T_W_G: no anchor, no alignment (gnss_frame.h).
+  // In the GNSS frame, through the core's own T_W_G: no anchor, no alignment (replay/gnss_frame.h).
   const metrics::Association a =
       metrics::Associate(loop.truth, run.estimate_gnss_frame, metrics::kDefaultMaxTimeDiff_s);
   if (a.size() >= 3) {

@@ -18,6 +18,7 @@
 #include "feed/feeder.h"
 #include "metrics/metrics.h"
 #include "metrics/mode_traits.h"
+#include "replay/gnss_frame.h"
 #include "reports/git_commit.h"
 #include "reports/run_folder.h"
 
@@ -69,7 +70,9 @@ ReplayResult RunReplay(const ReplayOptions& options, const fusion::Config& confi
     result.scan_ms = feed::ScanTimesMs(result.records);
     result.faults = odometry.Faults();
     result.gnss_counts = odometry.GnssCounts();
-    for (const fusion::StampedPose& p : estimator->Poses()) {
+    result.gnss_origin = odometry.GnssOrigin();
+    result.poses = estimator->Poses();
+    for (const fusion::StampedPose& p : result.poses) {
       result.estimate_world.Push(p.t_s, p.T_world_body.translation(),
                                  Eigen::Quaterniond(p.T_world_body.linear()));
     }
@@ -86,6 +89,30 @@ std::uint64_t SeedOf(const std::string& source) {
   const auto at = source.rfind(" seed ");
   if (at == std::string::npos) return 0;
   return std::strtoull(source.c_str() + at + 6, nullptr, 10);
+}
+
+// The ATE in the GNSS frame, as the loop scores it (harness/run.cc): the core's scan poses
+// through its own T_W_G into the truth's frame, no anchor, no alignment.
+void AddGnssFrameAte(const ReplayOptions& options,
+                     const ReplayResult& result,
+                     const std::string& mode,
+                     const reports::Trajectory& gt,
+                     reports::ModeReport* report,
+                     std::vector<std::string>* warnings) {
+  if (!metrics::TraitsOf(mode).uses_gnss) return;
+  if (!options.truth_origin) {
+    warnings->push_back(
+        "no ATE in the GNSS frame: the truth's geodetic origin is unknown (give --truth-origin "
+        "LAT,LON,ALT)");
+    return;
+  }
+  if (!result.gnss_origin) return;  // the core never used a fix
+  const reports::Trajectory est =
+      EstimateInGnssFrame(result.poses, result.records, *result.gnss_origin, *options.truth_origin);
+  const metrics::Association a = metrics::Associate(gt, est, metrics::kDefaultMaxTimeDiff_s);
+  if (a.size() >= 3) {
+    report->ate_gnss_frame = metrics::ComputeAte(gt.Select(a.gt_index), est.Select(a.est_index));
+  }
 }
 
 void WriteReplayJson(const std::string& path,
@@ -175,6 +202,7 @@ ReplayScore WriteReplayFolder(const std::string& out_dir,
       mode_report = m.report;
       errors = std::move(m.errors);
       scored = true;
+      AddGnssFrameAte(options, result, mode, gt, &mode_report, &score.warnings);
     } catch (const glio::InputError& e) {
       score.warnings.push_back(fmt::format("no metrics: {}", e.what()));
     }

@@ -11,6 +11,7 @@
 // at the start).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,12 +45,17 @@ struct ReplayOptions {
   std::string dataset;
   std::string preset;          // empty: none
   datasets::ReadOptions read;  // topic overrides, progress callback
+  // The geodetic origin of the truth's frame (east-north-up about it), for the ATE in the GNSS
+  // frame (report.json: ate_gnss_frame): the dataset's truth_origin, or --truth-origin.
+  std::optional<fusion::Geodetic> truth_origin;
 };
 
 struct ReplayResult {
   datasets::ReadReport read;
   datasets::DatasetMetadata metadata;
-  reports::Trajectory estimate_world;          // the core's scan poses, its world frame W
+  reports::Trajectory estimate_world;           // the core's scan poses, its world frame W
+  std::vector<fusion::StampedPose> poses;       // the same poses
+  std::optional<fusion::Geodetic> gnss_origin;  // the core's GNSS origin (G), once it had one
   reports::Trajectory truth;                   // from the dataset (its frame), empty if it has none
   std::vector<double> scan_stamps_s;           // t_start_s of every scan fed, in order
   std::vector<metrics::GnssEpochRecord> gnss;  // every fix fed, with the core's health decision

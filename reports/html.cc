@@ -87,7 +87,7 @@ std::string RunSummaryTable(const RunReport& r) {
   h += "</table>\n<p class=\"meta\">bold: the headline figure (anchored ATE for modes that "
        "use GNSS, aligned for the others). Anchored: no alignment, the estimate starts on the "
        "truth.</p>\n";
-  // Where the robot would have said it was on the Earth (harness/gnss_frame.h).
+  // Where the robot would have said it was on the Earth (replay/gnss_frame.h).
   std::string gnss_frame;
   for (const auto& [mode, m] : r.runs) {
     if (!m.ate_gnss_frame) continue;

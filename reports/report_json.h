@@ -137,7 +137,7 @@ struct ModeReport {
   AteBlock ate;           // after the `align` alignment
   AteBlock ate_anchored;  // no alignment: the estimate starts on the truth
   // A built-in core that uses GNSS: no anchor either, the estimate in the GNSS frame through the
-  // core's own T_W_G (harness/gnss_frame.h); absent for the others.
+  // core's own T_W_G (replay/gnss_frame.h); absent for the others.
   std::optional<AteBlock> ate_gnss_frame;
   std::string align = "se3";
   AlignmentBlock alignment;

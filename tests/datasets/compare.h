@@ -60,6 +60,12 @@ inline void ExpectSameTruthAndMetadata(const datasets::SensorLog& expected,
   EXPECT_EQ(actual.metadata.extrinsics.T_body_imu.matrix(),
             expected.metadata.extrinsics.T_body_imu.matrix());
   EXPECT_EQ(actual.metadata.lidar_model, expected.metadata.lidar_model);
+  ASSERT_EQ(actual.metadata.truth_origin.has_value(), expected.metadata.truth_origin.has_value());
+  if (expected.metadata.truth_origin) {
+    EXPECT_EQ(actual.metadata.truth_origin->lat_deg, expected.metadata.truth_origin->lat_deg);
+    EXPECT_EQ(actual.metadata.truth_origin->lon_deg, expected.metadata.truth_origin->lon_deg);
+    EXPECT_EQ(actual.metadata.truth_origin->alt_m, expected.metadata.truth_origin->alt_m);
+  }
   ASSERT_EQ(actual.truth.size(), expected.truth.size());
   for (std::size_t i = 0; i < expected.truth.size(); ++i) {
     EXPECT_EQ(actual.truth[i].t_s, expected.truth[i].t_s);

@@ -185,6 +185,17 @@ TEST(DatasetChecks, BadExtrinsicsAndRateAreRejected) {
   EXPECT_NE(error.find("lidar_rate_hz"), std::string::npos) << error;
   error = replaced("lidar_rate_hz", "-5");
   EXPECT_NE(error.find("calib.yaml"), std::string::npos) << error;
+  // The truth's geodetic origin (written by the synthetic log's metadata): a latitude past the
+  // plane's bound, a missing altitude.
+  ASSERT_NE(original.find("truth_origin: ["), std::string::npos);
+  error = replaced("truth_origin", "[95, 16.3, 180]");
+  EXPECT_NE(error.find("calib.yaml:"), std::string::npos) << error;
+  EXPECT_NE(error.find("truth_origin [95, 16.3, 180]: expected a latitude within +-84 deg"),
+            std::string::npos)
+      << error;
+  error = replaced("truth_origin", "[48.2, 16.3]");
+  EXPECT_NE(error.find("truth_origin must be [lat_deg, lon_deg, alt_m]"), std::string::npos)
+      << error;
 }
 
 TEST(DatasetChecks, TimesTxtLinesAreDataNotHeaders) {

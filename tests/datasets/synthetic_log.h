@@ -35,6 +35,7 @@ inline datasets::SensorLog SyntheticLog(double duration_s,
   datasets::SensorLog log;
   log.metadata.lidar_model = "vlp16";
   log.metadata.source = "synthetic";
+  log.metadata.truth_origin = fusion::Geodetic{48.2, 16.3, 180.25};
   for (int i = 0; i * 0.005 < duration_s; ++i) {
     fusion::ImuSample s;
     s.t_s = datasets::QuantizeStamp(i * 0.005);

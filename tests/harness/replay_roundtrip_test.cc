@@ -10,6 +10,7 @@
 #include "harness/dataset_record.h"
 #include "harness/loop.h"
 #include "harness/scenario_loader.h"
+#include "metrics/metrics.h"
 #include "replay/replay.h"
 #include "reports/tum_io.h"
 #include "tests/datasets/compare.h"
@@ -31,7 +32,9 @@ harness::Scenario TinyScenario() {
   return harness::LoadScenarioText(
       text, "quick.yaml", "quick",
       {"duration_s=4.5", "world.rows=2", "world.row_length_m=12", "robot.standstill_s=1.5",
-       "fusion.imu_calibration_s=1.0", "lidar.preset=vlp16"},
+       "fusion.imu_calibration_s=1.0", "lidar.preset=vlp16",
+       // T_W_G's yaw within the 3 s of driving, for the ATE in the GNSS frame.
+       "fusion.gnss_yaw_baseline_m=1.5"},
       std::uint64_t{5});
 }
 
@@ -80,6 +83,12 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   EXPECT_EQ(static_cast<int>(result.read.num_scans), loop.scans);
   EXPECT_EQ(static_cast<int>(result.read.num_imu), loop.imu_messages);
   EXPECT_TRUE(result.read.warnings.empty()) << result.read.warnings.front();
+  // The orchard's geodetic origin comes back with the recording, for the ATE in the GNSS frame.
+  ASSERT_TRUE(result.metadata.truth_origin.has_value());
+  EXPECT_EQ(result.metadata.truth_origin->lat_deg, scenario.world.origin.lat_deg);
+  EXPECT_EQ(result.metadata.truth_origin->lon_deg, scenario.world.origin.lon_deg);
+  EXPECT_EQ(result.metadata.truth_origin->alt_m, scenario.world.origin.alt_m);
+  options.truth_origin = result.metadata.truth_origin;
   const replay::ReplayScore score =
       replay::WriteReplayFolder(out, options, scenario.fusion, result, result.truth);
   EXPECT_TRUE(score.anchored);
@@ -91,6 +100,16 @@ TEST_P(ReplayRoundTrip, EstimateIsByteIdenticalToTheLoop) {
   EXPECT_EQ(report.runs[0].first, "glio");
   EXPECT_GT(report.runs[0].second.matched_poses, 10);
   EXPECT_EQ(report.seed, 5u);
+  // The ATE in the GNSS frame as the loop scores it (harness/run.cc).
+  const reports::Trajectory& gnss_frame = loop.modes[0].estimate_gnss_frame;
+  ASSERT_GT(gnss_frame.size(), 10u);
+  const metrics::Association a =
+      metrics::Associate(loop.truth, gnss_frame, metrics::kDefaultMaxTimeDiff_s);
+  const reports::AteBlock expected =
+      metrics::ComputeAte(loop.truth.Select(a.gt_index), gnss_frame.Select(a.est_index));
+  ASSERT_TRUE(report.runs[0].second.ate_gnss_frame.has_value());
+  EXPECT_DOUBLE_EQ(report.runs[0].second.ate_gnss_frame->trans_m.rmse, expected.trans_m.rmse);
+  EXPECT_DOUBLE_EQ(report.runs[0].second.ate_gnss_frame->rot_deg.rmse, expected.rot_deg.rmse);
   fs::remove_all(dataset);
   fs::remove_all(out);
 }

@@ -1,6 +1,6 @@
-// Tests harness/gnss_frame: a core's scan poses in W taken into the orchard frame through its own
+// Tests replay/gnss_frame: a core's scan poses in W taken into the orchard frame through its own
 // T_W_G and GNSS origin, against poses whose place on the Earth is known.
-#include "harness/gnss_frame.h"
+#include "replay/gnss_frame.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "fusion/gnss.h"
 
-namespace harness {
+namespace replay {
 namespace {
 
 // A drive along the orchard's x at 1 m/s from (20, 10, 1) m, ten scans a second. The core's G
@@ -16,7 +16,7 @@ namespace {
 // orchard, and W is G turned by 0.6 rad and moved (T_W_G). The first two scans come before the
 // core knew T_W_G's yaw: they held a wrong one, identity.
 TEST(GnssFrame, ScanPosesGoBackToTheOrchardThroughTheCoresOwnAlignment) {
-  const worlds::GeodeticOrigin world{48.2, 16.3, 180.0};
+  const fusion::Geodetic world{48.2, 16.3, 180.0};
   const GeographicLib::LocalCartesian orchard(world.lat_deg, world.lon_deg, world.alt_m);
   fusion::Geodetic origin;
   orchard.Reverse(3.0, -1.0, 0.5, origin.lat_deg, origin.lon_deg, origin.alt_m);
@@ -56,4 +56,4 @@ TEST(GnssFrame, ScanPosesGoBackToTheOrchardThroughTheCoresOwnAlignment) {
 }
 
 }  // namespace
-}  // namespace harness
+}  // namespace replay

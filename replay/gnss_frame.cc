@@ -1,23 +1,23 @@
-#include "harness/gnss_frame.h"
+#include "replay/gnss_frame.h"
 
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 
 #include "fusion/gnss.h"
 
-namespace harness {
+namespace replay {
 
 reports::Trajectory EstimateInGnssFrame(const std::vector<fusion::StampedPose>& poses,
                                         const std::vector<fusion::ScanRecord>& records,
                                         const fusion::Geodetic& gnss_origin,
-                                        const worlds::GeodeticOrigin& world_origin) {
+                                        const fusion::Geodetic& truth_origin) {
   reports::Trajectory out;
   const auto known = std::find_if(records.begin(), records.end(),
                                   [](const fusion::ScanRecord& r) { return r.gnss_yaw_known; });
   if (known == records.end()) return out;
   const fusion::GaussKruger plane(gnss_origin.lat_deg, gnss_origin.lon_deg, gnss_origin.alt_m);
-  const GeographicLib::LocalCartesian orchard(world_origin.lat_deg, world_origin.lon_deg,
-                                              world_origin.alt_m);
+  const GeographicLib::LocalCartesian orchard(truth_origin.lat_deg, truth_origin.lon_deg,
+                                              truth_origin.alt_m);
   out.Reserve(poses.size());
   auto record = records.begin();
   for (const fusion::StampedPose& p : poses) {
@@ -35,4 +35,4 @@ reports::Trajectory EstimateInGnssFrame(const std::vector<fusion::StampedPose>& 
   return out;
 }
 
-}  // namespace harness
+}  // namespace replay
