@@ -81,6 +81,17 @@ TEST(RecordReplayCli, BadInputExitsWithTwo) {
   app_test::WriteText(dir / "junk.bag", "#ROSBAG V2.0\nnot a bag");
   const auto junk = RunGlio("replay '" + (dir / "junk.bag").string() + "' --quiet");
   EXPECT_EQ(junk.exit_code, 2) << junk.output;
+  // The bag structure check names the byte (datasets/dataset_bag_check.cc).
+  EXPECT_NE(junk.output.find("junk.bag: the record at byte 13 has a header length past the end"),
+            std::string::npos)
+      << junk.output;
+  // An impossible --truth-origin is refused before the dataset is read.
+  const auto origin =
+      RunGlio("replay '" + (dir / "none.bag").string() + "' --truth-origin 95,16,180 --quiet");
+  EXPECT_EQ(origin.exit_code, 2) << origin.output;
+  EXPECT_NE(origin.output.find("--truth-origin: truth_origin [95, 16, 180]: expected a latitude"),
+            std::string::npos)
+      << origin.output;
   const auto no_dir = RunGlio("record scenarios/quick.yaml --out '" +
                               (dir / "no" / "such" / "x.bag").string() + "'" + kTinyRun);
   EXPECT_EQ(no_dir.exit_code, 2) << no_dir.output;
