@@ -71,6 +71,34 @@ double Weight(const PhysicsSnapshot& a, const PhysicsSnapshot& b, double t_s) {
   return span > 0.0 ? std::clamp((t_s - a.t_s) / span, 0.0, 1.0) : 0.0;
 }
 
+// The mean over (t0, t1] of a snapshot's rate, each snapshot's value held over its physics step
+// [t_k, t_k + dt) (MuJoCo's Euler step: v_k+1 = v_k + dt a_k, so the mean specific force is the
+// step's velocity change): what an IMU with strapdown integration outputs, the velocity and
+// angle increments over its sample interval from internal sampling far above its output rate
+// (Xsens MTi-300 data sheet, Movella 2023: "Strapdown Integration (SDI): Yes", accelerometer
+// bandwidth 375 Hz; ADIS16475 (Linux IIO driver documentation): delta velocity and delta angle
+// "between each sample update"). A point sample of the physics at the output rate aliased the
+// contact vibration into the band the odometry integrates: standard, seed 8, the IMU's
+// specific force over 5 s windows disagreed with the truth's own motion by 0.2-0.6 mrad of
+// gravity, 10 times its white noise.
+Eigen::Vector3d MeanOverInterval(const std::deque<PhysicsSnapshot>& h,
+                                 double step_s,
+                                 double t0,
+                                 double t1,
+                                 Eigen::Vector3d PhysicsSnapshot::*rate) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double covered = 0.0;
+  for (std::size_t k = Bracket(h, t0); k < h.size() && h[k].t_s < t1; ++k) {
+    const double begin = std::max(t0, h[k].t_s);
+    const double end = std::min(t1, k + 1 < h.size() ? h[k + 1].t_s : h[k].t_s + step_s);
+    if (end > begin) {
+      sum += (end - begin) * (h[k].*rate);
+      covered += end - begin;
+    }
+  }
+  return covered > 0.0 ? Eigen::Vector3d(sum / covered) : h[Bracket(h, t1)].*rate;
+}
+
 Eigen::Isometry3d Interpolate(const PhysicsSnapshot& a, const PhysicsSnapshot& b, double w) {
   return glio::InterpolatePose(
       a.T_world_body.translation(), Eigen::Quaterniond(a.T_world_body.linear()),
@@ -283,14 +311,15 @@ std::optional<Message> Next(const SimModel& model, SimState* s) {
   msg.t_s = t;
   switch (event) {
     case kImuEvent: {
-      const std::size_t i = Bracket(s->history, t);
-      const PhysicsSnapshot& a = s->history[i];
-      const PhysicsSnapshot& b = s->history[std::min(i + 1, s->history.size() - 1)];
-      const double w = Weight(a, b, t);
-      const Eigen::Vector3d accel = (1.0 - w) * a.accel_imu_mps2 + w * b.accel_imu_mps2;
-      const Eigen::Vector3d gyro = (1.0 - w) * a.gyro_imu_radps + w * b.gyro_imu_radps;
-      fusion::ImuSample sample = SampleImu(model.imu_noise(), t, 1.0 / setup.imu.rate_hz, accel,
-                                           gyro, &s->imu, &s->imu_rng);
+      // The increments over the sample interval ending at t (MeanOverInterval).
+      const double period_s = 1.0 / setup.imu.rate_hz;
+      const double step_s = model.physics().model->opt.timestep;
+      const Eigen::Vector3d accel =
+          MeanOverInterval(s->history, step_s, t - period_s, t, &PhysicsSnapshot::accel_imu_mps2);
+      const Eigen::Vector3d gyro =
+          MeanOverInterval(s->history, step_s, t - period_s, t, &PhysicsSnapshot::gyro_imu_radps);
+      fusion::ImuSample sample =
+          SampleImu(model.imu_noise(), t, period_s, accel, gyro, &s->imu, &s->imu_rng);
       // Measured at t, stamped by the IMU's clock.
       sample.t_s +=
           ClockError(setup.imu.clock_offset_s, setup.imu.clock_jitter_s, &s->imu_clock_rng);

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -128,6 +130,57 @@ TEST(SimulatorTest, ImuAtStandstillReadsGravityAndRobotMovesAfterIt) {
   EXPECT_NEAR(mean.z(), -9.81, 0.1);  // IMU z points down (Table 1 mounting)
   EXPECT_LT(mean.head<2>().norm(), 0.3);
   EXPECT_GT((end - start).norm(), 0.2);  // driving after the standstill
+}
+
+TEST(SimulatorTest, ImuSpecificForceIntegratesToTheTruthsVelocityChange) {
+  // A noiseless, bias-free IMU on the driving robot: over each second its specific force, turned
+  // into the world by the truth's attitude and less gravity, sums to the velocity change of the
+  // IMU's own point (body origin velocity + omega x lever) as the physics integrated it. An IMU
+  // that point-sampled the physics at its output rate aliased the contact vibration into this
+  // sum (sim/simulator.cc, MeanOverInterval).
+  SimSetup setup = SmallSetup(6.0);
+  setup.lidar_enabled = false;
+  setup.gnss_enabled = false;
+  setup.imu.gyro_noise_density_dps_rthz = 0.0;
+  setup.imu.gyro_bias_instability_dph = 0.0;
+  setup.imu.gyro_turn_on_bias_dps = 0.0;
+  setup.imu.accel_noise_density_ug_rthz = 0.0;
+  setup.imu.accel_bias_instability_ug = 0.0;
+  setup.imu.accel_turn_on_bias_mg = 0.0;
+  const SimModel model(SmallWorld(), setup);
+  SimState state = MakeSimState(model);
+  std::vector<TruthSample> truth;
+  std::vector<fusion::ImuSample> imu;
+  while (auto m = Next(model, &state)) {
+    if (const auto* t = sim::Get<TruthSample>(*m)) truth.push_back(*t);
+    if (const auto* s = sim::Get<fusion::ImuSample>(*m)) imu.push_back(*s);
+  }
+  const Eigen::Isometry3d& T_body_imu = setup.extrinsics.T_body_imu;
+  const auto truth_at = [&](double t) {  // the 100 Hz sample nearest to t
+    const auto i = static_cast<std::size_t>(std::lround(t * 100.0));
+    return truth.at(std::min(i, truth.size() - 1));
+  };
+  const auto imu_velocity = [&](double t) {
+    const TruthSample& s = truth_at(t);
+    return Eigen::Vector3d(s.v_world_body_mps +
+                           s.T_world_body.linear() *
+                               s.omega_body_radps.cross(T_body_imu.translation()));
+  };
+  const Eigen::Vector3d g(0.0, 0.0, -model.physics().model->opt.gravity[2]);
+  double worst = 0.0;
+  for (double t0 = 2.0; t0 < 5.5; t0 += 1.0) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t k = 1; k < imu.size(); ++k) {
+      const double t = imu[k].t_s, dt = t - imu[k - 1].t_s;
+      if (t <= t0 || t > t0 + 1.0) continue;
+      const Eigen::Matrix3d R = truth_at(t - 0.5 * dt).T_world_body.linear() * T_body_imu.linear();
+      sum += dt * (R * imu[k].accel_mps2 - g);
+    }
+    const Eigen::Vector3d dv = imu_velocity(t0 + 1.0) - imu_velocity(t0);
+    worst = std::max(worst, (sum - dv).head<2>().norm());
+  }
+  // Point sampling: 5.0 mm/s; the interval means: 0.1 mm/s (the truth's 100 Hz attitude).
+  EXPECT_LT(worst, 0.001) << "m/s over 1 s, horizontal";
 }
 
 TEST(SimulatorTest, SameSeedGivesIdenticalStreamAlsoWithTwoThreads) {
