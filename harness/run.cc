@@ -15,6 +15,7 @@
 #include "harness/scenario_loader.h"
 #include "harness/score.h"
 #include "metrics/metrics.h"
+#include "replay/gnss_frame.h"
 #include "reports/git_commit.h"
 #include "reports/run_folder.h"
 
@@ -53,12 +54,7 @@ metrics::RunMetrics ScoreModeRun(const LoopResult& loop,
   }
   metrics::RunMetrics m = metrics::ComputeRunMetrics(inputs, metrics::MetricsOptions{});
   // In the GNSS frame, through the core's own T_W_G: no anchor, no alignment (replay/gnss_frame.h).
-  const metrics::Association a =
-      metrics::Associate(loop.truth, run.estimate_gnss_frame, metrics::kDefaultMaxTimeDiff_s);
-  if (a.size() >= 3) {
-    m.report.ate_gnss_frame = metrics::ComputeAte(loop.truth.Select(a.gt_index),
-                                                  run.estimate_gnss_frame.Select(a.est_index));
-  }
+  m.report.ate_gnss_frame = replay::GnssFrameAte(loop.truth, run.estimate_gnss_frame);
   feed::FillCoreCounts(run.faults, run.gnss_counts, run.records, &m.report);
   // Injected faults beside what the core counted, with error and recovery per fault.
   AddInjectionReport(loop.injected, run.faults_detected, m.errors, run.mode, *run.core_mode,

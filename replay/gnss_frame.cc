@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "fusion/gnss.h"
+#include "metrics/metrics.h"
 
 namespace replay {
 
@@ -33,6 +34,14 @@ reports::Trajectory EstimateInGnssFrame(const std::vector<fusion::StampedPose>& 
     out.Push(p.t_s, p_orchard, Eigen::Quaterniond(T_enu_body.linear()));
   }
   return out;
+}
+
+std::optional<reports::AteBlock> GnssFrameAte(const reports::Trajectory& truth,
+                                              const reports::Trajectory& estimate_gnss_frame) {
+  const metrics::Association a =
+      metrics::Associate(truth, estimate_gnss_frame, metrics::kDefaultMaxTimeDiff_s);
+  if (a.size() < 3) return std::nullopt;
+  return metrics::ComputeAte(truth.Select(a.gt_index), estimate_gnss_frame.Select(a.est_index));
 }
 
 }  // namespace replay

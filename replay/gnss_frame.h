@@ -3,9 +3,11 @@
 // alignment to it (report.json: ate_gnss_frame).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "fusion/odometry.h"
+#include "reports/report_json.h"
 #include "reports/tum_io.h"
 
 namespace replay {
@@ -22,5 +24,10 @@ reports::Trajectory EstimateInGnssFrame(const std::vector<fusion::StampedPose>& 
                                         const std::vector<fusion::ScanRecord>& records,
                                         const fusion::Geodetic& gnss_origin,
                                         const fusion::Geodetic& truth_origin);
+
+// The ATE of that estimate against the truth (report.json: ate_gnss_frame), the loop's and the
+// replay's: the poses matched by time, no anchor, no alignment; none under three matches.
+std::optional<reports::AteBlock> GnssFrameAte(const reports::Trajectory& truth,
+                                              const reports::Trajectory& estimate_gnss_frame);
 
 }  // namespace replay

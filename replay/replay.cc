@@ -109,10 +109,7 @@ void AddGnssFrameAte(const ReplayOptions& options,
   if (!result.gnss_origin) return;  // the core never used a fix
   const reports::Trajectory est =
       EstimateInGnssFrame(result.poses, result.records, *result.gnss_origin, *options.truth_origin);
-  const metrics::Association a = metrics::Associate(gt, est, metrics::kDefaultMaxTimeDiff_s);
-  if (a.size() >= 3) {
-    report->ate_gnss_frame = metrics::ComputeAte(gt.Select(a.gt_index), est.Select(a.est_index));
-  }
+  report->ate_gnss_frame = GnssFrameAte(gt, est);
 }
 
 void WriteReplayJson(const std::string& path,
