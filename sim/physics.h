@@ -61,7 +61,9 @@ struct PhysicsSnapshot {
 // up to 90 deg/h (ten times an MTi-630's in-run bias stability, 8 deg/h), which the core's static
 // IMU calibration took for gyro bias. Modelled as that friction: a stiff critically damped
 // spring (5 Hz, of the robot's mass and yaw inertia) holds the chassis' horizontal position and
-// yaw where the brake engaged; its steady lean under a 10 % slope is about 1 mm.
+// yaw where the brake engaged; its steady lean under a 10 % slope is about 1 mm. Its roll and
+// pitch are the tyres' on the ground: the noslip post-solver (mjcf.cc) keeps the contacts from
+// creeping, which tilted the braked robot by up to 0.6 mrad/s before.
 struct ParkingBrake {
   bool engaged = false;
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();

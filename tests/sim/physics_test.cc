@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -157,7 +158,8 @@ TEST(PhysicsTest, WrittenMjcfLoadsFromDiskLikeInMemory) {
 }
 
 // Over the standstill (0.5 to 2.9 s) with the parking brake on or off: the chassis' horizontal
-// travel (m) and its heading change (rad).
+// travel (m) and the angle it turned by (rad), about any axis: its tilt is the level the core's
+// static IMU calibration takes, its yaw rate the gyro bias.
 std::pair<double, double> Standstill(bool braked) {
   const worlds::World world = SmallWorldAt(1.0);
   RobotConfig robot;
@@ -174,35 +176,30 @@ std::pair<double, double> Standstill(bool braked) {
   d->time = 0.0;
   ControllerState ctl;
   ParkingBrake brake;
-  const auto heading = [&] {
-    const Eigen::Matrix3d R = BodyPose(d.get()).linear();
-    return std::atan2(R(1, 0), R(0, 0));
-  };
-  Eigen::Vector3d p0 = BodyPose(d.get()).translation();
-  double h0 = heading();
+  Eigen::Isometry3d T0 = BodyPose(d.get());
   while (d->time < 2.9) {
-    if (std::abs(d->time - 0.5) < 1e-6) {
-      p0 = BodyPose(d.get()).translation();
-      h0 = heading();
-    }
+    if (std::abs(d->time - 0.5) < 1e-6) T0 = BodyPose(d.get());
     const WheelCommand cmd =
         StepController(robot, world.route, d->time, 0.002, BodyPose(d.get()), 0.0, &ctl);
     for (double w : cmd.radps) EXPECT_EQ(w, 0.0);
     StepPhysics(physics, cmd.radps, d.get(), &brake, braked && d->time < robot.standstill_s);
   }
-  return {(BodyPose(d.get()).translation() - p0).head<2>().norm(), std::abs(heading() - h0)};
+  const Eigen::Isometry3d T1 = BodyPose(d.get());
+  return {(T1.translation() - T0.translation()).head<2>().norm(),
+          Eigen::AngleAxisd(T0.linear().transpose() * T1.linear()).angle()};
 }
 
 TEST(PhysicsTest, StandsStillDuringStandstill) {
-  // The parking brake holds the robot: it turns by less than an MTi-630's in-run bias stability
-  // (8 deg/h) over the 2.4 s, so the core's static calibration sees the gyro's bias, not motion.
+  // The parking brake and the tyres' grip hold the robot: it turns, in yaw or in tilt, by less
+  // than an MTi-630's in-run bias stability (8 deg/h) over the 2.4 s, so the core's static
+  // calibration sees the gyro's bias and the level it stands at, not motion. Soft contacts that
+  // creep (no noslip post-solver) tilt it by 0.41 mrad here, four times the bound; braked it
+  // turns by 0.045 mrad.
   const auto [travel, turn] = Standstill(true);
   EXPECT_LT(travel, 1e-4);
   EXPECT_LT(turn, 8.0 / 3600.0 * 2.4 * glio::units::kDegToRad);
-  // Without it the soft contacts and the velocity servos let it creep on this uneven ground
-  // (here 78 deg/h), ten times more and more.
-  const auto [travel_free, turn_free] = Standstill(false);
-  EXPECT_GT(turn_free, 10.0 * turn);
+  // Without the brake the wheels' velocity servos let it roll on this uneven ground (0.6 mm).
+  const double travel_free = Standstill(false).first;
   EXPECT_GT(travel_free, 10.0 * travel);
 }
 
