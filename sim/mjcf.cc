@@ -137,18 +137,8 @@ void WriteOptionsAndAssets(const worlds::World& world,
     // Implicit-in-velocity integration: the stiff wheel velocity servos (kv) and joint damping
     // are integrated implicitly, so a 2 ms step stays stable and the accelerometer does not
     // jitter (semi-implicit Euler does at larger steps); RK4 costs 4 evaluations per step.
-    // The noslip post-solver removes the slip that MuJoCo's soft friction constraints allow
-    // inside the friction cone (MuJoCo XML reference, option/noslip_iterations: "suppress
-    // slip/drift in friction dimensions resulting from the soft-constraint model"); a tyre
-    // below its traction limit does not creep. Without it the braked robot standing on an
-    // orchard floor tilted at 0.2-0.6 mrad/s (standard, seed 8: 0.8 mrad in roll and 1.2 in
-    // pitch over the 3 s static IMU calibration), which the calibration took as the level and the
-    // gyro's bias; with it 0.02 mrad/s. It converges within its tolerance in under 4 iterations
-    // and costs nothing measurable (BM_PhysicsRealTimeFactor). Sliding at the friction limit
-    // (the skid-steer turn) remains.
     << "  <option timestep=\"" << Num(robot.physics_dt_s)
-    << "\" integrator=\"Euler\" gravity=\"0 0 -9.81\" cone=\"pyramidal\" "
-       "noslip_iterations=\"10\"/>\n"
+    << "\" integrator=\"Euler\" gravity=\"0 0 -9.81\" cone=\"pyramidal\"/>\n"
     << "  <size njmax=\"1000\" nconmax=\"300\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"1920\" offheight=\"1080\" fovy=\"50\"/>\n"

@@ -26,6 +26,9 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 // The compiled MuJoCo model plus the ids the simulator needs. Built once per world.
 struct PhysicsModel {
   MjModelPtr model;
+  // The same model with MuJoCo's noslip post-solver, stepped while the parking brake holds the
+  // robot (ParkingBrake).
+  MjModelPtr parked;
   int base_body = -1;
   int imu_site = -1;
   int accel_adr = -1;  // sensordata address of the accelerometer (3 values, IMU frame)
@@ -62,8 +65,16 @@ struct PhysicsSnapshot {
 // IMU calibration took for gyro bias. Modelled as that friction: a stiff critically damped
 // spring (5 Hz, of the robot's mass and yaw inertia) holds the chassis' horizontal position and
 // yaw where the brake engaged; its steady lean under a 10 % slope is about 1 mm. Its roll and
-// pitch are the tyres' on the ground: the noslip post-solver (mjcf.cc) keeps the contacts from
-// creeping, which tilted the braked robot by up to 0.6 mrad/s before.
+// pitch stay the tyres' on the ground, and a tyre in static friction does not slip; MuJoCo's soft
+// friction constraints let the contacts creep inside the friction cone, which tilted the braked
+// robot at 0.2-0.6 mrad/s (standard, seed 8: 0.8 mrad in roll and 1.2 in pitch over the 3 s
+// static IMU calibration, which took that for the level and the gyro's bias). While the brake is
+// on the step therefore runs PhysicsModel::parked, with MuJoCo's noslip post-solver (MuJoCo XML
+// reference, option/noslip_iterations: it suppresses "slip/drift in friction dimensions
+// resulting from the soft-constraint model"): 0.02 mrad/s. Rolling keeps the soft friction,
+// whose slip under load stands for the rolling tyre's; with the post-solver on while driving
+// too, the route controller weaved by +-1.5 deg on the field preset's rough ground (+-0.5 deg
+// without), a change of the vehicle's dynamics the controller is not tuned to.
 struct ParkingBrake {
   bool engaged = false;
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
