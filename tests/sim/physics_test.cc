@@ -198,8 +198,10 @@ TEST(PhysicsTest, StandsStillDuringStandstill) {
   const auto [travel, turn] = Standstill(true);
   EXPECT_LT(travel, 1e-4);
   EXPECT_LT(turn, 8.0 / 3600.0 * 2.4 * glio::units::kDegToRad);
-  // Without the brake the wheels' velocity servos let it roll on this uneven ground (0.6 mm).
-  const double travel_free = Standstill(false).first;
+  // Without the brake the soft contacts and the velocity servos let it creep on this uneven ground
+  // (here 0.95 mm and 0.90 mrad, 78 deg/h), ten times more and more.
+  const auto [travel_free, turn_free] = Standstill(false);
+  EXPECT_GT(turn_free, 10.0 * turn);
   EXPECT_GT(travel_free, 10.0 * travel);
 }
 
