@@ -142,6 +142,7 @@ PhysicsSnapshot StepPhysics(const PhysicsModel& physics,
                             bool brake_on) {
   const mjModel* m = physics.model.get();
   for (int i = 0; i < 4; ++i) d->ctrl[physics.actuator[i]] = wheel_radps[i];
+  const bool braked = brake != nullptr && brake_on;
   if (brake != nullptr) ApplyParkingBrake(physics, d, brake, brake_on);
   PhysicsSnapshot s;
   s.t_s = d->time;
@@ -149,7 +150,7 @@ PhysicsSnapshot StepPhysics(const PhysicsModel& physics,
   s.v_world_body_mps = Eigen::Vector3d(d->qvel[0], d->qvel[1], d->qvel[2]);
   s.omega_body_radps = BodyAngularRate(d);
   // Both models have the same structure, so either steps the same mjData.
-  mj_step(brake != nullptr && brake_on && physics.parked ? physics.parked.get() : m, d);
+  mj_step(braked ? physics.parked.get() : m, d);
   // mj_step ran mj_forward on the state above before integrating: the sensors belong to s.t_s.
   const mjtNum* a = d->sensordata + physics.accel_adr;
   const mjtNum* w = d->sensordata + physics.gyro_adr;

@@ -27,7 +27,7 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 struct PhysicsModel {
   MjModelPtr model;
   // The same model with MuJoCo's noslip post-solver, stepped while the parking brake holds the
-  // robot (ParkingBrake).
+  // robot (ParkingBrake). BuildPhysicsModel makes both or neither.
   MjModelPtr parked;
   int base_body = -1;
   int imu_site = -1;
