@@ -63,6 +63,7 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   faults_json["gnss_realignments"] = gnss.realignments;
   faults_json["gnss_drift_scale_max"] = gnss.drift_scale_max;
   faults_json["gnss_latency_s"] = gnss.latency_s;
+  faults_json["gnss_latency_updates"] = gnss.latency_updates;
   faults_json["gnss_course_updates"] = gnss.course_updates;
   faults_json["gnss_course_rejected"] = gnss.course_rejected;
   faults_json["gnss_track_yaw_deg"] = gnss.track_yaw_deg;

@@ -81,6 +81,7 @@ void GnssFilter::Initialize(double t_s) {
   status_ = GnssStatus::kNone;
   bias_sigma_m_.fill(0.0);
   accepted_mark_.valid = received_mark_.valid = false;
+  latency_mark_valid_ = false;
   held_.clear();
   initialized_ = true;
 }
@@ -414,7 +415,52 @@ void GnssFilter::Fuse(const HeldFix& f) {
   // would read as track yaw at 1/0.15 rad per metre (field, seed 1: 0.111 -> 0.098 m).
   Eigen::Matrix<double, kN, 3> K = P_ * H.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
   K.middleRows<3>(kPsiE).setZero();
+  // The latency, too, is a consider state of the fixes' positions (gnss_filter.h): its own
+  // windows move it.
+  K.row(kL).setZero();
   Correct<3>(K, H, white, y);
+  UpdateLatency(f);
+}
+
+void GnssFilter::UpdateLatency(const HeldFix& f) {
+  // Windows of one status that do not overlap (each fix in one window at most, so no fix's white
+  // noise counts twice), from the fused fix a displacement window before (10 % short of it: a
+  // fix's stamp can fall a sample early) to one and a half (a fix or a few missing); a longer gap
+  // starts a window at this fix.
+  constexpr double kShortestWindows = 0.9;
+  constexpr double kLongestWindows = 1.5;
+  const double window_s = config_.displacement_window_s;
+  if (latency_mark_valid_ && latency_mark_.status == f.status) {
+    const double dt_s = f.mark.t_s - latency_mark_.mark.t_s;
+    if (dt_s < kShortestWindows * window_s) return;
+    const bool manoeuvre = (f.v_world - latency_mark_.v_world).norm() >= config_.latency_min_dv_mps;
+    if (dt_s <= kLongestWindows * window_s && manoeuvre) {
+      // Both innovations as the state predicts them now: their difference is Hd dx + the
+      // fixes' white noise + the bias's change over the window, Hd the Jacobians' difference
+      // (the offsets cancel, the latency's column is -(v_1 - v_0)).
+      Eigen::Matrix<double, 3, kN> H1, H0;
+      const HeldFix& m = latency_mark_;
+      const Eigen::Vector3d y =
+          (f.mark.z - Predict(f.mark.p_odom, f.lever, f.v_world, f.status, &H1)) -
+          (m.mark.z - Predict(m.mark.p_odom, m.lever, m.v_world, m.status, &H0));
+      const Eigen::Matrix<double, 3, kN> Hd = H1 - H0;
+      const Eigen::Matrix3d R = WhiteVariance(f.status, f.sigma_m, f.reg_cov) +
+                                WhiteVariance(m.status, m.sigma_m, m.reg_cov) +
+                                BiasChange(dt_s, f.status, f.sigma_m);
+      const Eigen::Matrix3d S = Hd * P_ * Hd.transpose() + R;
+      const Eigen::LDLT<Eigen::Matrix3d> S_ldlt = S.ldlt();
+      const double chi2 = y.dot(S_ldlt.solve(y));
+      if (std::isfinite(chi2) && chi2 <= config_.gate_chi2) {
+        // The fixes' positions have already moved the other states: the window moves L alone.
+        Eigen::Matrix<double, kN, 3> K = Eigen::Matrix<double, kN, 3>::Zero();
+        K.row(kL) = P_.row(kL) * Hd.transpose() * S_ldlt.solve(Eigen::Matrix3d::Identity());
+        Correct<3>(K, Hd, R, y);
+        ++latency_updates_;
+      }
+    }
+  }
+  latency_mark_ = f;
+  latency_mark_valid_ = true;
 }
 
 void GnssFilter::StartGyro(double dt_s,

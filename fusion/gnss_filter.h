@@ -30,7 +30,16 @@
 //     first fixed fix after a float stretch was split between a fresh bias and the state
 //     (false_fix, seed 10: glio 0.054 -> 0.040 m with the biases kept);
 //   - the fix latency L (constant): the fix is where the antenna was L seconds earlier, z shifted
-//     by -v L; observable from speed changes and turns;
+//     by -v L; observable from speed changes and turns only. At a constant velocity -v L is a
+//     constant offset along the motion, which the fixes cannot tell from the odometry's drift
+//     along it (t_c) and the receiver's bias, and at a cruise its changes are a speed ripple of a
+//     few cm/s, which the odometry's own errors along the motion outweigh: fused with the
+//     positions, L fell from the alignment's 0.074 s to 0.041 s over field's first row (seed 1, the
+//     receiver's latency 0.11 s; the published pose 0.07 m behind the truth in the GNSS frame). So
+//     L is a consider state of the fixes (as psi_e is, Fuse) and has updates of its own
+//     (UpdateLatency): the change of a fix's innovation over a displacement window, where the
+//     velocity changed by latency_min_dv_mps or more, is -(v_1 - v_0) L plus the two fixes'
+//     white noise and the bias's change (the offsets and slow drifts cancel);
 //   - the track yaw psi_e (constant): the yaw of the odometry's track against its own heading.
 //     A LiDAR-body yaw calibration error D makes scan-to-map odometry estimate D^-1 T D instead
 //     of T (the map is built in the mis-calibrated frame): the positions turn by psi_e about the
@@ -179,6 +188,13 @@ struct GnssFilterConfig {
   double course_gate_chi2 = 10.83;  // chi^2(1 DoF) at 99.9 %
   double gate_chi2 = 16.27;         // chi^2(3 DoF) at 99.9 %
   double displacement_window_s = 1.0;
+  // The latency's windows (UpdateLatency) need a velocity change of at least this much. Below
+  // it the latency's signature (dv L: 2 cm at 0.2 m/s and 0.11 s) is under what the odometry's
+  // own errors over a window put into the change of the innovation: with every window at a
+  // cruise's speed ripple taken, L fell from 0.077 to 0.050 s over field's first row (seed 1,
+  // the receiver's latency 0.11 s), with 0.2 m/s it holds there and reaches 0.105 s in the
+  // headland turn. The start from rest, stops and turns pass.
+  double latency_min_dv_mps = 0.2;
   int adaptive_window = 50;
   double realign_s = 60.0;
   // Largest adaptive scales of the drift noise (AdaptDrift), horizontal (t_c's x and y) and
@@ -342,6 +358,8 @@ class GnssFilter {
   Eigen::Vector2d level_rad() const { return x_.segment<2>(kLevel); }
   int course_updates() const { return course_updates_; }
   int course_rejected() const { return course_rejected_; }
+  // Latency windows fused (UpdateLatency).
+  int latency_updates() const { return latency_updates_; }
   // Held fixes (GnssDecision::kHeld) their stream confirmed (fused) and did not (dropped).
   int held_confirmed() const { return held_confirmed_; }
   int held_dropped() const { return held_dropped_; }
@@ -426,6 +444,7 @@ class GnssFilter {
   int realignments_ = 0;
   int course_updates_ = 0;
   int course_rejected_ = 0;
+  int latency_updates_ = 0;
   int heading_updates_ = 0;
   int heading_drifts_ = 0;
   int heading_rejected_ = 0;
@@ -486,6 +505,12 @@ class GnssFilter {
     Eigen::Vector3d lever = Eigen::Vector3d::Zero();
   };
   void Fuse(const HeldFix& f);
+  // The latency from the change of the innovation between f and the fused fix of its status a
+  // displacement window before it (gnss_filter.h); called by Fuse after each fix.
+  void UpdateLatency(const HeldFix& f);
+  // The fused fix the next latency window starts from.
+  bool latency_mark_valid_ = false;
+  HeldFix latency_mark_;
   // The white part of a fix's variance (the reported one's share that is not the bias) with the
   // registration's covariance: after the status's adaptive inflation, and before it in *raw.
   Eigen::Matrix3d WhiteVariance(GnssStatus status,

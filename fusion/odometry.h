@@ -153,6 +153,7 @@ struct GnssCounters {
   int realignments = 0;           // gnss_filter.h: re-alignments after a long rejection
   double drift_scale_max = 1.0;   // gnss_filter.h: largest adaptive scale of the drift noise
   double latency_s = 0.0;         // gnss_filter.h: the estimated fix latency (last)
+  int latency_updates = 0;        // gnss_filter.h: latency windows fused (speed changes, turns)
   int course_updates = 0;         // gnss_filter.h: straight windows fused (track yaw vs heading)
   int course_rejected = 0;        // gnss_filter.h: straight windows its chi^2 gate dropped
   int heading_updates = 0;        // gnss_filter.h: gyro heading updates of psi_c

@@ -96,10 +96,16 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   fc.alignment_sigma_rad =
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
   // The latency as the alignment fitted it with T_W_G's translation (fusion/gnss.h), so the
-  // filter starts where the alignment's fixes put both.
+  // filter starts where the alignment's fixes put both. Its variance from that fit takes each
+  // fix as independent, where all but 1 - bias_fraction of a fix's variance is the receiver's
+  // slow bias, common to the fixes of a correlation time (5 s for a fixed solution, about the
+  // whole start from rest): it is divided by that white share. (Undivided, 0.008 s, the
+  // alignments' latencies were 3-4 sigma off on field and standard, seed 1: 0.074 s against the
+  // receiver's 0.11 s, -0.026 s against 0.)
   if (alignment_.latency_var_s2() > 0.0) {
     fc.latency_mean_s = alignment_.latency_s();
-    fc.latency_sigma_s = std::sqrt(alignment_.latency_var_s2());
+    fc.latency_sigma_s =
+        std::sqrt(alignment_.latency_var_s2() / std::max(1e-3, 1.0 - fc.bias_fraction));
   }
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);
@@ -216,6 +222,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
     gnss_counts_.realignments = filter_.realignments();
     gnss_counts_.drift_scale_max = std::max(gnss_counts_.drift_scale_max, filter_.drift_scale());
     gnss_counts_.latency_s = filter_.latency_s();
+    gnss_counts_.latency_updates = filter_.latency_updates();
     // A held fix is counted when its stream decides it: fused (accepted) when the stream has
     // passed for one window, or dropped (rejected, as inconsistent with a fix after it).
     const int confirmed = filter_.held_confirmed() - held_confirmed_seen_;

@@ -817,6 +817,40 @@ TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
                     GnssStatus::kFixed, 0.02, kRegCov);
   }
   EXPECT_NEAR(d.filter.latency_s(), latency, 0.03);
+  EXPECT_GT(d.filter.latency_updates(), 10);
+}
+
+// At a cruise the latency's trail -v L lies along the motion, where the odometry drifts too,
+// and its changes are a speed ripple's few cm/s, under what the odometry's own errors put into
+// them on rough ground (field, seed 1: learning from every window, L fell from the alignment's
+// 0.077 s to 0.050 s over the first row, the receiver's latency 0.11 s). So neither the fixes'
+// positions nor a window whose velocity changed by less than latency_min_dv_mps move it: here a
+// prior 0.06 s off stays where it is over a 100 s cruise with a +-0.05 m/s ripple, and the first
+// start from rest moves it. (Fused with the positions, the ripple's -dv dL took it from 0.05 to
+// 0.100 s over the cruise.)
+TEST(GnssFilter, ACruiseDoesNotMoveTheLatencyAStartDoes) {
+  const double latency = 0.11;
+  GnssFilterConfig c;
+  c.latency_mean_s = 0.05;
+  c.latency_sigma_s = 0.05;
+  Drive d(c);
+  double x = 0.0;
+  const auto step = [&](double v) {
+    x += v * 0.1;
+    const Eigen::Vector3d p(x, 0.0, 0.0);
+    d.filter.Update(d.t, p - Eigen::Vector3d(v * latency, 0.0, 0.0), p, Eigen::Vector3d(v, 0, 0),
+                    GnssStatus::kFixed, 0.02, kRegCov);
+    if (std::fmod(d.t + 1e-6, 5.0) < 0.1) d.filter.AddDrift(Drift(0.001, 0.0), p);
+    d.t += 0.1;
+  };
+  for (int k = 0; k < 1000; ++k) step(1.0 + 0.05 * std::sin(2.0 * glio::units::kPi * d.t / 4.0));
+  EXPECT_NEAR(d.filter.latency_s(), c.latency_mean_s, 1e-9);
+  EXPECT_EQ(d.filter.latency_updates(), 0);
+  // A stop and a start from rest at 0.5 m/s^2.
+  for (int k = 0; k < 50; ++k) step(0.0);
+  for (int k = 0; k < 100; ++k) step(std::min(1.0, 0.05 * (k + 1)));
+  EXPECT_GT(d.filter.latency_updates(), 0);
+  EXPECT_NEAR(d.filter.latency_s(), latency, 0.02);
 }
 
 // The accelerometer levelling reference of an MTi-630 class accelerometer (config.h's
