@@ -191,9 +191,10 @@ struct GnssFilterConfig {
   // The latency's windows (UpdateLatency) need a velocity change of at least this much. Below
   // it the latency's signature (dv L: 2 cm at 0.2 m/s and 0.11 s) is under what the odometry's
   // own errors over a window put into the change of the innovation: with every window at a
-  // cruise's speed ripple taken, L fell from 0.077 to 0.050 s over field's first row (seed 1,
-  // the receiver's latency 0.11 s), with 0.2 m/s it holds there and reaches 0.105 s in the
-  // headland turn. The start from rest, stops and turns pass.
+  // cruise's speed ripple taken, L fell from 0.077 to 0.072 s over field's first row (seed 1,
+  // the receiver's latency 0.11 s; to 0.050 s from a prior of 0.026 s instead of the
+  // alignment's 0.008 s), with 0.2 m/s it holds there and rises to 0.085 s over the headland
+  // turn. The start from rest, stops and turns pass.
   double latency_min_dv_mps = 0.2;
   int adaptive_window = 50;
   double realign_s = 60.0;

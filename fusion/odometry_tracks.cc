@@ -96,16 +96,16 @@ void Odometry::Impl::StartGnssFilter(double t_end, const Eigen::Vector3d& sensor
   fc.alignment_sigma_rad =
       std::min(0.5, 2.0 * alignment_.sigma_m() / std::max(1e-3, alignment_.track_length_m()));
   // The latency as the alignment fitted it with T_W_G's translation (fusion/gnss.h), so the
-  // filter starts where the alignment's fixes put both. Its variance from that fit takes each
-  // fix as independent, where all but 1 - bias_fraction of a fix's variance is the receiver's
-  // slow bias, common to the fixes of a correlation time (5 s for a fixed solution, about the
-  // whole start from rest): it is divided by that white share. (Undivided, 0.008 s, the
-  // alignments' latencies were 3-4 sigma off on field and standard, seed 1: 0.074 s against the
-  // receiver's 0.11 s, -0.026 s against 0.)
+  // filter starts where the alignment's fixes put both. That fit's variance takes each fix as
+  // independent and is optimistic (the receiver's slow bias is common to the start's fixes: on
+  // field and standard, seed 1, the fits were 3-4 sigma off, 0.074 s against the receiver's
+  // 0.11 s and -0.026 s against 0). It is kept: the fixes do not shrink the latency's variance
+  // (a consider state of theirs, gnss_filter.h), so it widens their innovation gate along the
+  // motion by v sigma_L for the whole run, and divided by the white share of a fix's variance
+  // it let false_fix's wrong fix, 0.3 m off, through the gate (seed 6: glio 0.026 -> 0.173 m).
   if (alignment_.latency_var_s2() > 0.0) {
     fc.latency_mean_s = alignment_.latency_s();
-    fc.latency_sigma_s =
-        std::sqrt(alignment_.latency_var_s2() / std::max(1e-3, 1.0 - fc.bias_fraction));
+    fc.latency_sigma_s = std::sqrt(alignment_.latency_var_s2());
   }
   filter_ = GnssFilter(fc);
   filter_.Initialize(t_end);

@@ -822,12 +822,12 @@ TEST(GnssFilter, LatencyIsEstimatedFromSpeedChanges) {
 
 // At a cruise the latency's trail -v L lies along the motion, where the odometry drifts too,
 // and its changes are a speed ripple's few cm/s, under what the odometry's own errors put into
-// them on rough ground (field, seed 1: learning from every window, L fell from the alignment's
-// 0.077 s to 0.050 s over the first row, the receiver's latency 0.11 s). So neither the fixes'
-// positions nor a window whose velocity changed by less than latency_min_dv_mps move it: here a
-// prior 0.06 s off stays where it is over a 100 s cruise with a +-0.05 m/s ripple, and the first
-// start from rest moves it. (Fused with the positions, the ripple's -dv dL took it from 0.05 to
-// 0.100 s over the cruise.)
+// them on rough ground (field, seed 1: learning from every window with a prior of 0.026 s, L
+// fell from the alignment's 0.077 s to 0.050 s over the first row, the receiver's latency
+// 0.11 s). So neither the fixes' positions nor a window whose velocity changed by less than
+// latency_min_dv_mps move it: here a prior 0.06 s off stays where it is over a 100 s cruise with
+// a +-0.05 m/s ripple, and the first start from rest moves it. (Fused with the positions, the
+// ripple's -dv dL took it from 0.05 to 0.100 s over the cruise.)
 TEST(GnssFilter, ACruiseDoesNotMoveTheLatencyAStartDoes) {
   const double latency = 0.11;
   GnssFilterConfig c;
