@@ -80,8 +80,7 @@ void GnssFilter::Initialize(double t_s) {
   t_s_ = t_s;
   status_ = GnssStatus::kNone;
   bias_sigma_m_.fill(0.0);
-  accepted_mark_.valid = received_mark_.valid = false;
-  latency_mark_valid_ = false;
+  accepted_mark_.valid = received_mark_.valid = latency_mark_.mark.valid = false;
   held_.clear();
   initialized_ = true;
 }
@@ -430,7 +429,7 @@ void GnssFilter::UpdateLatency(const HeldFix& f) {
   constexpr double kShortestWindows = 0.9;
   constexpr double kLongestWindows = 1.5;
   const double window_s = config_.displacement_window_s;
-  if (latency_mark_valid_ && latency_mark_.status == f.status) {
+  if (latency_mark_.mark.valid && latency_mark_.status == f.status) {
     const double dt_s = f.mark.t_s - latency_mark_.mark.t_s;
     if (dt_s < kShortestWindows * window_s) return;
     const bool manoeuvre = (f.v_world - latency_mark_.v_world).norm() >= config_.latency_min_dv_mps;
@@ -459,8 +458,7 @@ void GnssFilter::UpdateLatency(const HeldFix& f) {
       }
     }
   }
-  latency_mark_ = f;
-  latency_mark_valid_ = true;
+  latency_mark_ = f;  // f.mark.valid: every fused fix was received
 }
 
 void GnssFilter::StartGyro(double dt_s,

@@ -509,8 +509,7 @@ class GnssFilter {
   // The latency from the change of the innovation between f and the fused fix of its status a
   // displacement window before it (gnss_filter.h); called by Fuse after each fix.
   void UpdateLatency(const HeldFix& f);
-  // The fused fix the next latency window starts from.
-  bool latency_mark_valid_ = false;
+  // The fused fix the next latency window starts from (mark.valid false: none yet).
   HeldFix latency_mark_;
   // The white part of a fix's variance (the reported one's share that is not the bias) with the
   // registration's covariance: after the status's adaptive inflation, and before it in *raw.
