@@ -67,6 +67,7 @@ void FillCoreCounts(const fusion::FaultCounters& faults,
   faults_json["gnss_course_updates"] = gnss.course_updates;
   faults_json["gnss_course_rejected"] = gnss.course_rejected;
   faults_json["gnss_track_yaw_deg"] = gnss.track_yaw_deg;
+  faults_json["gnss_frame_yaw_sigma_deg"] = gnss.frame_yaw_sigma_deg;
   faults_json["gnss_track_roll_deg"] = gnss.track_roll_deg;
   faults_json["gnss_track_pitch_deg"] = gnss.track_pitch_deg;
   faults_json["gnss_restarts"] = gnss.restarts;

@@ -353,6 +353,8 @@ class GnssFilter {
   double inflation(GnssStatus s) const { return inflation_[static_cast<int>(s)]; }
   double latency_s() const { return x_(kL); }
   double track_yaw_rad() const { return x_(kPsiE); }
+  // 1-sigma of T_W_G's yaw psi_g: the start heading in ENU (W is the body frame at the start).
+  double frame_yaw_sigma_rad() const { return std::sqrt(P_(kPsiG, kPsiG)); }
   // The track's roll and pitch (rotations about W's x and y through the odometry origin).
   Eigen::Vector2d track_tilt_rad() const { return x_.segment<2>(kTilt); }
   // The levelling error of the odometry frame (C's roll and pitch about W's x and y).

@@ -22,6 +22,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -169,6 +170,9 @@ struct GnssCounters {
   double track_yaw_deg = 0.0;     // gnss_filter.h: the estimated track yaw psi_e (last)
   double track_roll_deg = 0.0;    // gnss_filter.h: the estimated track roll and pitch (last)
   double track_pitch_deg = 0.0;
+  // gnss_filter.h: 1-sigma of T_W_G's yaw psi_g (last); NaN (null in report.json) until the
+  // filter starts, and in modes without it.
+  double frame_yaw_sigma_deg = std::numeric_limits<double>::quiet_NaN();
   int restarts = 0;  // mode gnss: restarts from the fixes after losing them
 };
 

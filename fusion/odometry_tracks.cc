@@ -267,6 +267,7 @@ void Odometry::Impl::UpdateGnssFilter(const Eigen::Isometry3d& correction,
   }
   UpdateGyroHeading(t_end, drifted, rec->faults != 0, T_ob.linear());
   UpdateGravityLevel(t_end, rec->faults != 0, sensor_odom);
+  gnss_counts_.frame_yaw_sigma_deg = filter_.frame_yaw_sigma_rad() * glio::units::kRadToDeg;
 }
 
 std::optional<Eigen::Vector3d> Odometry::Impl::GnssOnlyPosition(double t_prev, double t_end) const {

@@ -528,6 +528,23 @@ TEST(GnssFilter, TrackYawOfAMountErrorIsRecoveredOnAStraightDrive) {
   EXPECT_EQ(off.filter.track_yaw_rad(), 0.0);
 }
 
+// T_W_G's yaw psi_g (report.json: faults.gnss_frame_yaw_sigma_deg) is the start heading in ENU,
+// which the anchored ATE takes from the truth. The fixes see psi_g + psi_e, the track's yaw (a
+// consider state), and the lever arm (0.15 m) hardly tells them apart: however many there are,
+// psi_g stays as uncertain as psi_e's prior (1 deg here). The straight windows see psi_e, and
+// with them psi_g's sigma falls far below it (field, seed 1: 0.31 deg at 15 s, 0.08 deg at
+// 120 s).
+TEST(GnssFilter, TheFramesYawIsLearntWithTheStraightWindowsNotFromTheFixesAlone) {
+  const double err = 0.5 * kDegToRad;
+  const double prior = 1.0 * kDegToRad;
+  MountYawDrive with(err, prior);
+  MountYawDrive without(err, prior);
+  with.Run(80.0, true);
+  without.Run(80.0, false);
+  EXPECT_GT(without.filter.frame_yaw_sigma_rad(), 0.9 * prior);
+  EXPECT_LT(with.filter.frame_yaw_sigma_rad(), 0.2 * prior);
+}
+
 TEST(GnssFilter, AHeadingErrorIsCorrectedAsHeadingNotAsTrackYaw) {
   // The odometry's heading and track turn together by 2 deg at 30 m (a weakly observed
   // registration yaw): the straight windows see no crab, so psi_e stays 0 and psi_c takes it.
