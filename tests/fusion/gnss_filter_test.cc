@@ -532,8 +532,8 @@ TEST(GnssFilter, TrackYawOfAMountErrorIsRecoveredOnAStraightDrive) {
 // which the anchored ATE takes from the truth. The fixes see psi_g + psi_e, the track's yaw (a
 // consider state), and the lever arm (0.15 m) hardly tells them apart: however many there are,
 // psi_g stays as uncertain as psi_e's prior (1 deg here). The straight windows see psi_e, and
-// with them psi_g's sigma falls far below it (field, seed 1: 0.31 deg at 15 s, 0.08 deg at
-// 120 s).
+// with them psi_g's sigma falls far below it (field, seed 1: 0.42 deg at the first alignment,
+// 0.083 deg at the end, as the README gives it).
 TEST(GnssFilter, TheFramesYawIsLearntWithTheStraightWindowsNotFromTheFixesAlone) {
   const double err = 0.5 * kDegToRad;
   const double prior = 1.0 * kDegToRad;
